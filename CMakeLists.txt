@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(station VERSION 0.1.0 LANGUAGES CXX)
+
+# Options. Each one-line comment says what it switches.
+option(STATION_WERROR "Treat compiler warnings as errors" OFF)
+option(STATION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(STATION_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(STATION_TESTS "Build the GoogleTest suites" ON)
+option(STATION_BENCH "Build the Google Benchmark binaries" ON)
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(StationTarget)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(embree 3 REQUIRED CONFIG)
+find_package(OpenCVComponents REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(pugixml REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+if(STATION_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(STATION_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(station)
+if(STATION_TESTS OR STATION_FUZZ OR STATION_BENCH)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,54 @@
+# The two commands of the README: `make demo` and `make test`. Everything else is a helper.
+# Each installs the Debian packages it needs (listed once, in .ci/debian-packages.txt), configures,
+# builds and runs. Re-running is fast: packages are only installed when missing, builds are incremental.
+
+SHELL := /bin/bash
+JOBS ?= $(shell nproc)
+BUILD ?= build
+FUZZ_SECONDS ?= 60
+CMAKE_COMMON := -G Ninja -DSTATION_WERROR=ON
+PACKAGES_FILE := .ci/debian-packages.txt
+
+.PHONY: demo test deps build release fuzz bench format format-check clean
+
+## demo: build the release binaries and run the most complete thing that works today.
+demo: release
+	@tools/demo.sh $(BUILD)/release
+
+## test: build with AddressSanitizer + UBSan and run the whole ctest suite.
+test: deps
+	@[ -f $(BUILD)/asan/build.ninja ] || cmake -S . -B $(BUILD)/asan $(CMAKE_COMMON) \
+	    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTATION_SANITIZE=ON -DSTATION_BENCH=ON
+	cmake --build $(BUILD)/asan -j$(JOBS)
+	cd $(BUILD)/asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+	    ctest --output-on-failure -j$(JOBS) --timeout 600
+
+## deps: install whatever Debian package of the list is missing (needs root or sudo when something is missing).
+deps:
+	@tools/install-deps.sh $(PACKAGES_FILE)
+
+## release: optimised build used by the demo and the benchmarks.
+release: deps
+	@[ -f $(BUILD)/release/build.ninja ] || cmake -S . -B $(BUILD)/release $(CMAKE_COMMON) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD)/release -j$(JOBS)
+
+## fuzz: build the libFuzzer targets with clang and run each for FUZZ_SECONDS over its seed corpus.
+fuzz: deps
+	@[ -f $(BUILD)/fuzz/build.ninja ] || cmake -S . -B $(BUILD)/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	    -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DSTATION_FUZZ=ON -DSTATION_TESTS=OFF -DSTATION_BENCH=OFF
+	cmake --build $(BUILD)/fuzz -j$(JOBS)
+	@tools/run-fuzzers.sh $(BUILD)/fuzz $(FUZZ_SECONDS)
+
+## bench: run the Google Benchmark binary (release build) and write $(BUILD)/bench.json.
+bench: release
+	$(BUILD)/release/tests/bench/station_bench --benchmark_out=$(BUILD)/bench.json --benchmark_out_format=json \
+	    --benchmark_counters_tabular=true
+
+## format: apply .clang-format to every C++ file; format-check: fail if any file is not formatted.
+format:
+	@git ls-files '*.h' '*.cpp' | xargs clang-format-14 -i
+format-check:
+	@git ls-files '*.h' '*.cpp' | xargs clang-format-14 --dry-run -Werror
+
+clean:
+	rm -rf $(BUILD)

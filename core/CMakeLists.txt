@@ -1,0 +1,8 @@
+# core: Result/Error, logging, config, files, images, camera, mesh vocabulary and helpers.
+station_library(NAME core
+  SOURCES result.cpp fs.cpp mesh.cpp image.cpp camera.cpp units.cpp parallel.cpp log.cpp config.cpp
+  PUBLIC_DEPS Eigen3::Eigen spdlog::spdlog yaml-cpp Threads::Threads
+  PRIVATE_DEPS opencv::core opencv::imgproc opencv::imgcodecs ZLIB::ZLIB)
+
+add_subdirectory(meshio)
+add_subdirectory(raycast)

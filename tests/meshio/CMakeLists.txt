@@ -1,0 +1,3 @@
+station_test(NAME meshio_test LABEL meshio
+  SOURCES meshio_test.cpp
+  DEPS station::meshio)
