@@ -1,0 +1,5 @@
+capture:
+  devices:
+    - frames: 0
+      pose: [a, .nan]
+  other: &a {x: *a}
