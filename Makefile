@@ -23,9 +23,12 @@ test: deps
 	cd $(BUILD)/asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
 	    ctest --output-on-failure -j$(JOBS) --timeout 600
 
-## deps: install whatever Debian package of the list is missing (needs root or sudo when something is missing).
+## deps: install whatever Debian package of the list is missing (root or sudo needed then), and the npm
+## packages of the viewer checks (tests/viewers, pinned by its package-lock.json).
 deps:
 	@tools/install-deps.sh $(PACKAGES_FILE)
+	@command -v npm >/dev/null || tools/install-deps.sh <(printf 'nodejs\nnpm\n')
+	@tools/install-viewers.sh
 
 ## release: optimised build used by the demo and the benchmarks.
 release: deps

@@ -11,6 +11,8 @@ if(STATION_TESTS)
   add_library(station_test_main STATIC support/test_main.cpp)
   target_link_libraries(station_test_main PUBLIC station_test_support GTest::gtest)
   station_target_settings(station_test_main)
+  # First, so station_viewer_checks() exists for the suites below that check their exports.
+  add_subdirectory(viewers)
   foreach(suite core meshio raycast drivers sim acquisition fitting station)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
       add_subdirectory(${suite})
