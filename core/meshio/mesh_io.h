@@ -21,9 +21,9 @@ const char* meshFormatName(MeshFormat format);
 
 // Limits that protect against absurd or hostile files.
 struct MeshReadLimits {
-  std::size_t maxVertices = 50'000'000;   // refuse files declaring more vertices
-  std::size_t maxTriangles = 100'000'000; // refuse files declaring more triangles
-  std::size_t maxPolygonVertices = 4096;  // refuse polygons with more corners
+  std::size_t maxVertices = 50'000'000;    // refuse files declaring more vertices
+  std::size_t maxTriangles = 100'000'000;  // refuse files declaring more triangles
+  std::size_t maxPolygonVertices = 4096;   // refuse polygons with more corners
 };
 
 // Reads any supported file; gzip-compressed content (.wrz, .x3dz, .gz) is inflated first.
@@ -40,10 +40,10 @@ Result<Mesh> readVrml(std::string_view data, const std::string& name, const Mesh
 Result<Mesh> readX3d(std::string_view data, const std::string& name, const MeshReadLimits& limits = {});
 
 struct PlyWriteOptions {
-  bool binary = true;  // binary little endian; false writes ASCII
-  bool normals = true; // write normals when the mesh has them
-  bool colours = true; // write colours when the mesh has them
-  bool uvs = true;     // write texture coordinates (s, t) when the mesh has them
+  bool binary = true;            // binary little endian; false writes ASCII
+  bool normals = true;           // write normals when the mesh has them
+  bool colours = true;           // write colours when the mesh has them
+  bool uvs = true;               // write texture coordinates (s, t) when the mesh has them
   bool doublePositions = false;  // write x, y, z as double instead of float
 };
 // Writes PLY atomically (temp file + rename).

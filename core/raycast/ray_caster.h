@@ -13,7 +13,9 @@
 namespace station {
 
 struct RayCasterOptions {
-  bool robust = true;          // RTC_SCENE_FLAG_ROBUST: no leaks through shared edges/vertices (~20% slower)
+  // RTC_SCENE_FLAG_ROBUST plus one sideways re-cast of misses that start inside the mesh's box: no leaks
+  // through shared edges/vertices (~10% slower on camera rays, ~40% on normal projection).
+  bool robust = true;
   bool highQualityBuild = false;  // RTC_BUILD_QUALITY_HIGH: slower build, faster queries
 };
 
@@ -29,9 +31,9 @@ struct Ray {
 // A ray hit. triangle == kNoHit when nothing was hit.
 struct Hit {
   static constexpr std::uint32_t kNoHit = std::numeric_limits<std::uint32_t>::max();
-  std::uint32_t triangle = kNoHit;  // index into the mesh's triangles
+  std::uint32_t triangle = kNoHit;                   // index into the mesh's triangles
   float t = std::numeric_limits<float>::infinity();  // ray parameter; negative for a backward hit of a line
-  float u = 0, v = 0;               // barycentric: point = (1-u-v) a + u b + v c
+  float u = 0, v = 0;                                // barycentric: point = (1-u-v) a + u b + v c
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit geometric normal (a->b x a->c)
   bool hit() const { return triangle != kNoHit; }
 };
@@ -70,8 +72,8 @@ class RayCaster {
   // Batch forms: out.size() must equal the input size; run on all cores with packets where it helps.
   void closestHits(std::span<const Ray> rays, std::span<Hit> out) const;
   void occludedBatch(std::span<const Ray> rays, std::span<std::uint8_t> out) const;
-  void nearestAlongLines(std::span<const Eigen::Vector3f> origins, std::span<const Eigen::Vector3f> directions,
-                         float maxT, std::span<Hit> out) const;
+  void nearestAlongLines(std::span<const Eigen::Vector3f> origins,
+                         std::span<const Eigen::Vector3f> directions, float maxT, std::span<Hit> out) const;
   void closestPoints(std::span<const Eigen::Vector3f> points, float maxDistance,
                      std::span<ClosestPoint> out) const;
 

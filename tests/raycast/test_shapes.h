@@ -16,14 +16,16 @@ namespace station::testing {
 inline Mesh makeIcosphere(int level, double radius = 1.0) {
   Mesh mesh;
   const double g = (1.0 + std::sqrt(5.0)) / 2.0;
-  const double corners[12][3] = {{-1, g, 0}, {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
+  const double corners[12][3] = {{-1, g, 0},  {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
                                  {0, -1, -g}, {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
-  for (const auto& c : corners) mesh.positions.push_back(Vec3(c[0], c[1], c[2]).normalized());
+  for (const auto& c : corners)
+    mesh.positions.push_back(Vec3(c[0], c[1], c[2]).normalized());
   const std::uint32_t faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (const auto& f : faces) mesh.triangles.push_back(Tri(f[0], f[1], f[2]));
+  for (const auto& f : faces)
+    mesh.triangles.push_back(Tri(f[0], f[1], f[2]));
   for (int l = 0; l < level; ++l) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoints;
     auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
@@ -45,7 +47,8 @@ inline Mesh makeIcosphere(int level, double radius = 1.0) {
     }
     mesh.triangles = std::move(next);
   }
-  for (Vec3& p : mesh.positions) p *= radius;
+  for (Vec3& p : mesh.positions)
+    p *= radius;
   return mesh;
 }
 
@@ -54,7 +57,8 @@ inline Mesh makeBumpySphere(int level, double amplitude, std::uint32_t seed) {
   Mesh mesh = makeIcosphere(level);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> bump(1.0 - amplitude, 1.0 + amplitude);
-  for (Vec3& p : mesh.positions) p *= bump(rng);
+  for (Vec3& p : mesh.positions)
+    p *= bump(rng);
   return mesh;
 }
 

@@ -10,12 +10,12 @@
 namespace station {
 namespace {
 
-struct Run {
+struct CliRun {
   int code;
   std::string out, err;
 };
 
-Run run(std::vector<std::string> args) {
+CliRun run(std::vector<std::string> args) {
   args.insert(args.begin(), "station");
   std::ostringstream out, err;
   const int code = runStation(args, out, err);
@@ -23,13 +23,13 @@ Run run(std::vector<std::string> args) {
 }
 
 TEST(StationCli, HelpAndVersion) {
-  Run help = run({"--help"});
+  CliRun help = run({"--help"});
   EXPECT_EQ(help.code, kExitOk);
   EXPECT_NE(help.out.find("info"), std::string::npos);
-  Run version = run({"version"});
+  CliRun version = run({"version"});
   EXPECT_EQ(version.code, kExitOk);
   EXPECT_NE(version.out.find("station "), std::string::npos);
-  Run subHelp = run({"info", "--help"});
+  CliRun subHelp = run({"info", "--help"});
   EXPECT_EQ(subHelp.code, kExitOk);
   EXPECT_NE(subHelp.out.find("--units"), std::string::npos) << subHelp.out;
 }
@@ -51,15 +51,15 @@ TEST(StationCli, InfoOnASmallMesh) {
   }
   obj += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
   ASSERT_TRUE(writeFileAtomic(dir / "box.obj", obj));
-  Run r = run({"info", (dir / "box.obj").string()});
+  CliRun r = run({"info", (dir / "box.obj").string()});
   EXPECT_EQ(r.code, kExitOk) << r.err;
   EXPECT_NE(r.out.find("vertices:    8"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("triangles:   12"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("1.800 m along y (unit: mm, detected)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("closed:      yes"), std::string::npos) << r.out;
-  Run json = run({"info", "--json", (dir / "box.obj").string()});
+  CliRun json = run({"info", "--json", (dir / "box.obj").string()});
   EXPECT_NE(json.out.find("\"unit\":\"mm\""), std::string::npos) << json.out;
-  Run missing = run({"info", (dir / "nope.ply").string()});
+  CliRun missing = run({"info", (dir / "nope.ply").string()});
   EXPECT_EQ(missing.code, kExitNotFound);
   EXPECT_NE(missing.err.find("nope.ply"), std::string::npos);
   std::filesystem::remove_all(dir);
@@ -67,7 +67,7 @@ TEST(StationCli, InfoOnASmallMesh) {
 
 TEST(StationCli, InfoOnMakeHumanBody) {
   STATION_REQUIRE_SHARED(body, "bodies/makehuman/base_body_only.obj");
-  Run r = run({"info", body.string()});
+  CliRun r = run({"info", body.string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_NE(r.out.find("vertices:    13380"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("triangles:   26756"), std::string::npos) << r.out;
