@@ -1,0 +1,3 @@
+# drivers: the source interface (api), record/replay (record). Real adapters add themselves here later.
+add_subdirectory(api)
+add_subdirectory(record)
