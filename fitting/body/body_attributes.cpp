@@ -1,0 +1,323 @@
+// Seams, skin weights, UV atlas and sites of the generic body (everything derived from the grid).
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <queue>
+
+#include "fitting/body/body_internal.h"
+#include "fitting/hanim/hanim.h"
+
+namespace station::body::detail {
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> uniqueEdges(const Mesh& mesh) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  edges.reserve(mesh.triangles.size() * 3);
+  for (const Tri& t : mesh.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t a = t[e], b = t[(e + 1) % 3];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+void buildSeams(GenericBody& body) {
+  std::vector<std::vector<std::pair<int, std::uint32_t>>> uses(body.skin.positions.size());
+  for (SkinSegment& s : body.segments) {
+    s.vertices.clear();
+    s.triangles.clear();
+    std::map<std::uint32_t, std::uint32_t> local;
+    auto add = [&](std::uint32_t v) {
+      if (local.emplace(v, static_cast<std::uint32_t>(s.vertices.size())).second) {
+        uses[v].emplace_back(s.joint, static_cast<std::uint32_t>(s.vertices.size()));
+        s.vertices.push_back(v);
+      }
+    };
+    for (const auto& c : s.contours)
+      for (std::uint32_t v : c)
+        add(v);
+    for (std::uint32_t v : s.caps)
+      add(v);
+  }
+  for (std::size_t t = 0; t < body.triangleSegment.size(); ++t)
+    body.segments[body.triangleSegment[t]].triangles.push_back(static_cast<std::uint32_t>(t));
+  body.seams.clear();
+  for (std::uint32_t v = 0; v < uses.size(); ++v)
+    for (std::size_t i = 0; i < uses[v].size(); ++i)
+      for (std::size_t j = i + 1; j < uses[v].size(); ++j)
+        body.seams.push_back({uses[v][i].first, uses[v][i].second, uses[v][j].first, uses[v][j].second, v});
+}
+
+namespace {
+
+double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+}  // namespace
+
+// Weights by geodesic distance over the skin graph: joint j's seeds are the vertices its segment owns;
+// w_j = exp(-g_j / sigma), where g_j is the shortest path along skin edges to a seed and sigma is 0.8 x
+// the distance to the nearest bone (thick parts blend over a wider band than fingers). Paths along the
+// skin never jump across gaps (thigh to thigh, arm to torso), so no weight bleeds between limbs. The
+// weights are continuous in position, hence smooth across every joint.
+void computeWeights(GenericBody& body) {
+  const std::size_t n = body.skin.positions.size();
+  const auto& P = body.skin.positions;
+  std::vector<std::vector<std::pair<std::uint32_t, double>>> adj(n);
+  for (const auto& [a, b] : uniqueEdges(body.skin)) {
+    const double len = (P[a] - P[b]).norm();
+    adj[a].emplace_back(b, len);
+    adj[b].emplace_back(a, len);
+  }
+  // Bones: every parent-child pair of the skeleton.
+  std::vector<std::pair<Vec3, Vec3>> bones;
+  for (int j = 1; j < hanim::kJointCount; ++j)
+    bones.emplace_back(body.jointCentres[body.jointParents[j]], body.jointCentres[j]);
+  // Band width: 0.8 x the distance to the nearest bone, but at least 1.5 x the longest edge at the vertex
+  // so that one edge never carries more than about a third of a joint's blend.
+  std::vector<double> sigma(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    double d = std::numeric_limits<double>::infinity(), edge = 0;
+    for (const auto& [a, b] : bones)
+      d = std::min(d, pointSegmentDistance(P[v], a, b));
+    for (const auto& [u, len] : adj[v])
+      edge = std::max(edge, len);
+    sigma[v] = std::clamp(std::max(0.8 * d, 1.5 * edge), 0.005, 0.08);
+  }
+  constexpr double kCutoff = 0.32;  // m of skin path beyond which a joint has no influence
+  std::vector<std::vector<std::pair<int, double>>> candidates(n);
+  std::vector<double> dist(n);
+  for (int j = 0; j < hanim::kJointCount; ++j) {
+    std::fill(dist.begin(), dist.end(), std::numeric_limits<double>::infinity());
+    using Item = std::pair<double, std::uint32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    for (std::uint32_t v = 0; v < n; ++v)
+      if (body.grid[v].segment == j) {
+        dist[v] = 0;
+        queue.emplace(0.0, v);
+      }
+    if (queue.empty()) continue;
+    while (!queue.empty()) {
+      const auto [d, v] = queue.top();
+      queue.pop();
+      if (d > dist[v] || d > kCutoff) continue;
+      for (const auto& [u, len] : adj[v])
+        if (d + len < dist[u]) {
+          dist[u] = d + len;
+          queue.emplace(dist[u], u);
+        }
+    }
+    for (std::uint32_t v = 0; v < n; ++v)
+      if (dist[v] <= kCutoff) candidates[v].emplace_back(j, std::exp(-dist[v] / sigma[v]));
+  }
+  body.weights.assign(n, {});
+  for (std::uint32_t v = 0; v < n; ++v) {
+    auto& c = candidates[v];
+    std::stable_sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+    if (c.size() > kMaxInfluences) c.resize(kMaxInfluences);
+    double sum = 0;
+    for (const auto& [j, w] : c)
+      sum += w;
+    // Drop influences below 0.5 % of the total (they only cost exporters), then renormalise.
+    std::erase_if(c, [&](const auto& jw) { return jw.second < 0.005 * sum; });
+    sum = 0;
+    for (const auto& [j, w] : c)
+      sum += w;
+    SkinWeights& sw = body.weights[v];
+    float total = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      sw.joints[i] = static_cast<std::int16_t>(c[i].first);
+      sw.weights[i] = static_cast<float>(c[i].second / sum);
+      total += sw.weights[i];
+    }
+    sw.weights[0] += 1.0f - total;  // exact float sum of 1 for exporters that check it
+  }
+}
+
+// Atlas: one rectangle per skin segment, width proportional to the mean contour perimeter and height to
+// the stack length, packed in shelves (tallest first) and scaled into [0,1]^2 with a small margin.
+void computeUvs(GenericBody& body) {
+  const auto& P = body.skin.positions;
+  struct Item {
+    int segment;
+    double w, h;
+  };
+  std::vector<Item> items;
+  for (const SkinSegment& s : body.segments) {
+    if (s.empty()) continue;
+    double perimeter = 0, length = 0;
+    Vec3 previous = Vec3::Zero();
+    for (std::size_t k = 0; k < s.contours.size(); ++k) {
+      const auto& c = s.contours[k];
+      Vec3 centroid = Vec3::Zero();
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        perimeter += (P[c[i]] - P[c[(i + 1) % c.size()]]).norm();
+        centroid += P[c[i]] / static_cast<double>(c.size());
+      }
+      if (k > 0) length += (centroid - previous).norm();
+      previous = centroid;
+    }
+    for (std::uint32_t v : s.caps)
+      length += (P[v] - previous).norm();
+    items.push_back({s.joint, perimeter / s.contours.size(), std::max(length, 0.01)});
+  }
+  std::vector<Item> order = items;
+  std::stable_sort(order.begin(), order.end(), [](const Item& a, const Item& b) { return a.h > b.h; });
+  double area = 0;
+  for (const Item& it : order)
+    area += it.w * it.h;
+  const double shelfWidth = std::sqrt(area) * 1.25, gap = 0.01;
+  double x = 0, y = 0, shelfHeight = 0, usedWidth = 0;
+  std::vector<Eigen::AlignedBox2d> rects(hanim::kJointCount);
+  for (const Item& it : order) {
+    if (x > 0 && x + it.w > shelfWidth) {
+      y += shelfHeight + gap;
+      x = 0;
+      shelfHeight = 0;
+    }
+    rects[it.segment] = Eigen::AlignedBox2d(Eigen::Vector2d(x, y), Eigen::Vector2d(x + it.w, y + it.h));
+    x += it.w + gap;
+    usedWidth = std::max(usedWidth, x);
+    shelfHeight = std::max(shelfHeight, it.h);
+  }
+  const double scale = 0.98 / std::max(usedWidth, y + shelfHeight);
+  body.atlasRects.assign(hanim::kJointCount, Eigen::AlignedBox2f());
+  for (const Item& it : items) {
+    const Eigen::AlignedBox2d& r = rects[it.segment];
+    body.atlasRects[it.segment] = Eigen::AlignedBox2f((r.min() * scale).cast<float>() + Vec2f(0.01f, 0.01f),
+                                                      (r.max() * scale).cast<float>() + Vec2f(0.01f, 0.01f));
+  }
+  // (contour, index) of a vertex inside one segment -> UV in that segment's rectangle.
+  auto uvIn = [&](int s, int contour, double index) {
+    const SkinSegment& sg = body.segments[s];
+    const Eigen::AlignedBox2f& r = body.atlasRects[s];
+    const double n = sg.contours.front().size();
+    const double stack = sg.caps.empty() ? sg.contours.size() - 1.0 : static_cast<double>(sg.contours.size());
+    const double u = index / n, v = contour < 0 ? 1.0 : contour / stack;
+    return Vec2f(r.min().x() + static_cast<float>(u) * r.sizes().x(),
+                 r.min().y() + static_cast<float>(v) * r.sizes().y());
+  };
+  body.skin.uvs.assign(P.size(), Vec2f::Zero());
+  for (std::size_t v = 0; v < P.size(); ++v) {
+    const VertexGrid& g = body.grid[v];
+    body.skin.uvs[v] = uvIn(g.segment, g.contour,
+                            g.contour < 0 ? 0.5 * body.segments[g.segment].contours.front().size() : g.index);
+  }
+  body.cornerUvs.assign(body.skin.triangles.size() * 3, Vec2f::Zero());
+  for (const SkinSegment& sg : body.segments) {
+    if (sg.empty()) continue;
+    std::map<std::uint32_t, std::pair<int, int>> where;  // first (contour, index) in this segment
+    for (std::size_t k = 0; k < sg.contours.size(); ++k)
+      for (std::size_t i = 0; i < sg.contours[k].size(); ++i)
+        where.emplace(sg.contours[k][i], std::make_pair(static_cast<int>(k), static_cast<int>(i)));
+    for (std::uint32_t v : sg.caps)
+      where.emplace(v, std::make_pair(-1, 0));
+    const int n = static_cast<int>(sg.contours.front().size());
+    for (std::uint32_t t : sg.triangles) {
+      const Tri& tri = body.skin.triangles[t];
+      std::array<std::pair<int, int>, 3> ci;
+      bool wraps = false, low = false;
+      for (int c = 0; c < 3; ++c) {
+        ci[c] = where.at(tri[c]);
+        if (ci[c].first >= 0 && ci[c].second == n - 1) wraps = true;
+        if (ci[c].first >= 0 && ci[c].second == 0) low = true;
+      }
+      double ringIndexSum = 0;
+      int ringCorners = 0;
+      for (int c = 0; c < 3; ++c) {
+        if (ci[c].first < 0) continue;
+        double index = ci[c].second;
+        if (wraps && low && ci[c].second == 0) index = n;  // the contour's closing column
+        ci[c].second = static_cast<int>(index);
+        ringIndexSum += index;
+        ++ringCorners;
+      }
+      for (int c = 0; c < 3; ++c) {
+        const double index = ci[c].first < 0 ? ringIndexSum / std::max(ringCorners, 1) : ci[c].second;
+        body.cornerUvs[3 * t + c] = uvIn(sg.joint, ci[c].first, index);
+      }
+    }
+  }
+}
+
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3* bary) {
+  // Ericson, Real-Time Collision Detection, 5.1.5: Voronoi regions of the triangle.
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  auto result = [&](double u, double v, double w) {
+    if (bary) *bary = Vec3(u, v, w);
+    return Vec3(u * a + v * b + w * c);
+  };
+  if (d1 <= 0 && d2 <= 0) return result(1, 0, 0);
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return result(0, 1, 0);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double v = d1 / (d1 - d3);
+    return result(1 - v, v, 0);
+  }
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return result(0, 0, 1);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double w = d2 / (d2 - d6);
+    return result(1 - w, 0, w);
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return result(0, 1 - w, w);
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  const double v = vb * denom, w = vc * denom;
+  return result(1 - v - w, v, w);
+}
+
+// Each site goes to the closest skin point to its default position. Brute force over the triangles,
+// skipping those whose bounding box is farther than the nearest vertex (~100 sites, a few ms).
+void attachSites(GenericBody& body) {
+  const auto& P = body.skin.positions;
+  std::vector<Eigen::AlignedBox3d> boxes(body.skin.triangles.size());
+  for (std::size_t t = 0; t < boxes.size(); ++t)
+    for (int c = 0; c < 3; ++c)
+      boxes[t].extend(P[body.skin.triangles[t][c]]);
+  body.sites.clear();
+  for (std::size_t s = 0; s < hanim::sites().size(); ++s) {
+    const Vec3 target = hanim::sites()[s].position;
+    BodySite best;
+    best.site = static_cast<int>(s);
+    double bestDistance = std::numeric_limits<double>::infinity();
+    for (const Vec3& p : P)
+      bestDistance = std::min(bestDistance, (p - target).squaredNorm());
+    bestDistance = bestDistance * (1.0 + 1e-9) + 1e-18;
+    for (std::size_t t = 0; t < body.skin.triangles.size(); ++t) {
+      if (boxes[t].squaredExteriorDistance(target) > bestDistance) continue;
+      const Tri& tri = body.skin.triangles[t];
+      Vec3 bary;
+      const Vec3 q = closestPointOnTriangle(target, P[tri[0]], P[tri[1]], P[tri[2]], &bary);
+      const double d = (q - target).squaredNorm();
+      if (d < bestDistance) {
+        bestDistance = d;
+        best.position = q;
+        best.triangle = static_cast<std::uint32_t>(t);
+        best.barycentric = bary;
+      }
+    }
+    const Tri& tri = body.skin.triangles[best.triangle];
+    int corner = 0;
+    best.barycentric.maxCoeff(&corner);
+    best.vertex = tri[corner];
+    body.sites.push_back(best);
+  }
+}
+
+}  // namespace station::body::detail

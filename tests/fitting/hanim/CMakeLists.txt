@@ -1,0 +1,3 @@
+station_test(NAME hanim_test LABEL fitting
+  SOURCES hanim_test.cpp
+  DEPS station::hanim)
