@@ -39,7 +39,7 @@ release: deps
 fuzz: deps
 	@[ -f $(BUILD)/fuzz/build.ninja ] || cmake -S . -B $(BUILD)/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	    -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DSTATION_FUZZ=ON -DSTATION_TESTS=OFF -DSTATION_BENCH=OFF
-	cmake --build $(BUILD)/fuzz -j$(JOBS)
+	cmake --build $(BUILD)/fuzz -j$(JOBS) --target fuzzers
 	@tools/run-fuzzers.sh $(BUILD)/fuzz $(FUZZ_SECONDS)
 
 ## bench: run the Google Benchmark binary (release build) and write $(BUILD)/bench.json.

@@ -85,7 +85,8 @@ YAML::Node lookup(const YAML::Node& root, const std::string& path) {
       if (!cur.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
       const YAML::Node& c = cur;
       YAML::Node next = c[step.name];
-      if (!next.IsDefined()) return next;
+      // A missing key yields an invalid "zombie" node whose Type() throws: never hand one out.
+      if (!next.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
       cur.reset(next);
     }
   }

@@ -31,6 +31,10 @@ TEST(Config, DefaultsAndValues) {
   EXPECT_TRUE(c->has("sim.seed"));
   EXPECT_FALSE(c->has("sim.noise.scale"));
   EXPECT_THROW(c->getInt("sim.nope"), std::logic_error) << "asking for a key outside the schema is a bug";
+  // Absent sections and lists read as empty, never as an invalid node (found by fuzz_config).
+  EXPECT_EQ(c->size("capture.devices"), 0u);
+  EXPECT_FALSE(c->node("capture.devices").IsDefined());
+  EXPECT_FALSE(c->node("sim.body.pose").IsSequence());
 }
 
 TEST(Config, ListsOfSections) {
