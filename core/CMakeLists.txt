@@ -6,3 +6,4 @@ station_library(NAME core
 
 add_subdirectory(meshio)
 add_subdirectory(raycast)
+add_subdirectory(render)

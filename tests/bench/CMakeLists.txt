@@ -1,5 +1,6 @@
 # One Google Benchmark binary: mesh I/O throughput, ray caster rates, skinning cost.
-add_executable(station_bench bench_main.cpp bench_meshio.cpp bench_raycast.cpp bench_animation.cpp bench_export.cpp)
-target_link_libraries(station_bench PRIVATE station::meshio station::raycast station::animation station::body station::export
+add_executable(station_bench bench_main.cpp bench_meshio.cpp bench_raycast.cpp bench_animation.cpp bench_export.cpp
+                            bench_sim.cpp)
+target_link_libraries(station_bench PRIVATE station::meshio station::raycast station::animation station::body station::export station::sim
                                             station_test_support benchmark::benchmark embree)
 station_target_settings(station_bench)
