@@ -8,10 +8,8 @@ function(station_target_settings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(STATION_SANITIZE)
-    # GCC 12 reports false -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function) when ASan
-    # instrumentation is combined with -O2; the plain build keeps the warning.
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                             -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
+                                             -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
   if(STATION_FUZZ)
