@@ -15,7 +15,8 @@ CameraModel CameraModel::fromFov(int width, int height, double horizontalFovDeg)
   return c;
 }
 
-void CameraModel::lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up) {
+void CameraModel::lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                         const Eigen::Vector3d& up) {
   const Eigen::Vector3d z = (target - eye).normalized();
   Eigen::Vector3d x = z.cross(up);
   if (x.squaredNorm() < 1e-12) x = z.unitOrthogonal();
@@ -49,7 +50,8 @@ Eigen::Vector2d CameraModel::distort(const Eigen::Vector2d& n) const {
   const double x = n.x(), y = n.y();
   const double r2 = x * x + y * y;
   const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
-  return {x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x), y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y};
+  return {x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x),
+          y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y};
 }
 
 Eigen::Vector2d CameraModel::undistort(const Eigen::Vector2d& d) const {

@@ -11,12 +11,12 @@
 namespace station {
 
 struct CameraModel {
-  int width = 0;              // pixels
-  int height = 0;             // pixels
-  double fx = 0, fy = 0;      // focal lengths, pixels
-  double cx = 0, cy = 0;      // principal point, pixels (pixel centres at integer + 0.5 is NOT assumed:
-                              // pixel (u, v) covers [u, u+1) and its centre is u + 0.5)
-  double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;  // OpenCV distortion coefficients
+  int width = 0;          // pixels
+  int height = 0;         // pixels
+  double fx = 0, fy = 0;  // focal lengths, pixels
+  double cx = 0, cy = 0;  // principal point, pixels (pixel centres at integer + 0.5 is NOT assumed:
+                          // pixel (u, v) covers [u, u+1) and its centre is u + 0.5)
+  double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;                      // OpenCV distortion coefficients
   Eigen::Isometry3d worldFromCamera = Eigen::Isometry3d::Identity();  // camera pose in the world
 
   // A distortion-free camera with the given horizontal field of view (degrees), centred principal point.

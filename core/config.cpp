@@ -24,13 +24,15 @@ Result<std::vector<PathStep>> splitPath(const std::string& path) {
   while (i < path.size()) {
     if (path[i] == '[') {
       const std::size_t close = path.find(']', i);
-      if (close == std::string::npos) return Error(ErrorCode::kInvalidArgument, "unclosed '[' in key " + path);
+      if (close == std::string::npos)
+        return Error(ErrorCode::kInvalidArgument, "unclosed '[' in key " + path);
       const std::string inside = path.substr(i + 1, close - i - 1);
       PathStep step;
       if (inside.empty()) {
         step.index = -1;
       } else {
-        if (!std::all_of(inside.begin(), inside.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }) ||
+        if (!std::all_of(inside.begin(), inside.end(),
+                         [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }) ||
             inside.size() > 6) {
           return Error(ErrorCode::kInvalidArgument, "bad index [" + inside + "] in key " + path);
         }
@@ -58,7 +60,8 @@ std::string schemaPathOf(const std::string& concrete) {
   for (std::size_t i = 0; i < concrete.size(); ++i) {
     out += concrete[i];
     if (concrete[i] == '[') {
-      while (i + 1 < concrete.size() && concrete[i + 1] != ']') ++i;
+      while (i + 1 < concrete.size() && concrete[i + 1] != ']')
+        ++i;
     }
   }
   return out;
@@ -116,17 +119,28 @@ std::string rangeText(const ConfigKey& key) {
 
 const char* typeName(ConfigType type) {
   switch (type) {
-    case ConfigType::kBool: return "bool";
-    case ConfigType::kInt: return "integer";
-    case ConfigType::kDouble: return "number";
-    case ConfigType::kString: return "string";
-    case ConfigType::kEnum: return "choice";
-    case ConfigType::kDoubleList: return "list of numbers";
-    case ConfigType::kStringList: return "list of strings";
-    case ConfigType::kSection: return "section";
-    case ConfigType::kList: return "list of sections";
-    case ConfigType::kMap: return "map";
-    case ConfigType::kAny: return "any";
+    case ConfigType::kBool:
+      return "bool";
+    case ConfigType::kInt:
+      return "integer";
+    case ConfigType::kDouble:
+      return "number";
+    case ConfigType::kString:
+      return "string";
+    case ConfigType::kEnum:
+      return "choice";
+    case ConfigType::kDoubleList:
+      return "list of numbers";
+    case ConfigType::kStringList:
+      return "list of strings";
+    case ConfigType::kSection:
+      return "section";
+    case ConfigType::kList:
+      return "list of sections";
+    case ConfigType::kMap:
+      return "map";
+    case ConfigType::kAny:
+      return "any";
   }
   return "?";
 }
@@ -148,7 +162,8 @@ std::string suggestion(const std::string& word, const std::vector<std::string>& 
 
 std::string joinChoices(const std::vector<std::string>& choices) {
   std::string out;
-  for (std::size_t i = 0; i < choices.size(); ++i) out += (i ? ", " : "") + choices[i];
+  for (std::size_t i = 0; i < choices.size(); ++i)
+    out += (i ? ", " : "") + choices[i];
   return out;
 }
 
@@ -162,8 +177,9 @@ class Validator {
       return;
     }
     if (!node.IsMap()) {
-      add(concrete, node, std::string("must be a section of keys (a YAML map), not ") +
-                              (node.IsSequence() ? "a list" : "a single value"));
+      add(concrete, node,
+          std::string("must be a section of keys (a YAML map), not ") +
+              (node.IsSequence() ? "a list" : "a single value"));
       return;
     }
     for (const auto& entry : node) {
@@ -179,8 +195,10 @@ class Validator {
         std::string message = "unknown key";
         const auto children = schema_.childNames(schemaPath);
         const std::string hint = suggestion(keyName, children);
-        if (!hint.empty()) message += "; did you mean '" + join(concrete, hint) + "'?";
-        else if (!children.empty()) message += "; allowed here: " + joinChoices(children);
+        if (!hint.empty())
+          message += "; did you mean '" + join(concrete, hint) + "'?";
+        else if (!children.empty())
+          message += "; allowed here: " + joinChoices(children);
         add(childConcrete, entry.first, message);
         continue;
       }
@@ -194,7 +212,9 @@ class Validator {
  private:
   void value(const YAML::Node& node, const ConfigKey& key, const std::string& concrete) {
     switch (key.type) {
-      case ConfigType::kSection: section(node, concrete, key.path); return;
+      case ConfigType::kSection:
+        section(node, concrete, key.path);
+        return;
       case ConfigType::kList: {
         if (node.IsNull()) return;
         if (!node.IsSequence()) {
@@ -209,7 +229,8 @@ class Validator {
       case ConfigType::kMap:
         if (!node.IsMap() && !node.IsNull()) add(concrete, node, "must be a map of names to values");
         return;
-      case ConfigType::kAny: return;
+      case ConfigType::kAny:
+        return;
       case ConfigType::kDoubleList:
       case ConfigType::kStringList: {
         if (!node.IsSequence()) {
@@ -222,7 +243,8 @@ class Validator {
         }
         return;
       }
-      default: scalar(node, key, concrete, key.type);
+      default:
+        scalar(node, key, concrete, key.type);
     }
   }
 
@@ -265,7 +287,8 @@ class Validator {
         }
         return;
       }
-      default: return;  // strings: any scalar
+      default:
+        return;  // strings: any scalar
     }
   }
 
@@ -276,7 +299,8 @@ class Validator {
 
   void checkRange(double v, const ConfigKey& key, const std::string& concrete, const YAML::Node& node,
                   const std::string& text) {
-    if (v < key.min || v > key.max) add(concrete, node, text + " is out of range (allowed: " + rangeText(key) + ")");
+    if (v < key.min || v > key.max)
+      add(concrete, node, text + " is out of range (allowed: " + rangeText(key) + ")");
   }
 
   void checkRequired(const YAML::Node& node, const std::string& concrete, const std::string& schemaPath) {
@@ -309,7 +333,8 @@ void fillDefaults(YAML::Node node, const std::vector<PathStep>& steps, std::size
   }
   if (!node.IsMap() && !node.IsNull()) return;
   if (last) {
-    if (!node[step.name].IsDefined() && !key.defaultValue.empty()) node[step.name] = YAML::Load(key.defaultValue);
+    if (!node[step.name].IsDefined() && !key.defaultValue.empty())
+      node[step.name] = YAML::Load(key.defaultValue);
     return;
   }
   if (!node[step.name].IsDefined()) {
@@ -323,7 +348,8 @@ void fillDefaults(YAML::Node node, const std::vector<PathStep>& steps, std::size
 
 std::size_t editDistance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
     std::size_t diagonal = row[0];
     row[0] = i;
@@ -353,25 +379,48 @@ ConfigSchema& ConfigSchema::add(ConfigKey key) {
       keys_.push_back(std::move(section));
     }
   }
-  auto existing = std::find_if(keys_.begin(), keys_.end(), [&](const ConfigKey& k) { return k.path == path; });
-  if (existing != keys_.end()) *existing = std::move(key);
-  else keys_.push_back(std::move(key));
+  auto existing =
+      std::find_if(keys_.begin(), keys_.end(), [&](const ConfigKey& k) { return k.path == path; });
+  if (existing != keys_.end())
+    *existing = std::move(key);
+  else
+    keys_.push_back(std::move(key));
   return *this;
 }
 
 ConfigSchema& ConfigSchema::addBool(std::string path, bool def, std::string doc) {
-  return add({std::move(path), ConfigType::kBool, def ? "true" : "false", -INFINITY, INFINITY, {}, "", std::move(doc)});
+  return add({std::move(path),
+              ConfigType::kBool,
+              def ? "true" : "false",
+              -INFINITY,
+              INFINITY,
+              {},
+              "",
+              std::move(doc)});
 }
 
 ConfigSchema& ConfigSchema::addInt(std::string path, std::int64_t def, std::int64_t min, std::int64_t max,
                                    std::string unit, std::string doc) {
-  return add({std::move(path), ConfigType::kInt, std::to_string(def), static_cast<double>(min),
-              static_cast<double>(max), {}, std::move(unit), std::move(doc)});
+  return add({std::move(path),
+              ConfigType::kInt,
+              std::to_string(def),
+              static_cast<double>(min),
+              static_cast<double>(max),
+              {},
+              std::move(unit),
+              std::move(doc)});
 }
 
 ConfigSchema& ConfigSchema::addDouble(std::string path, double def, double min, double max, std::string unit,
                                       std::string doc) {
-  return add({std::move(path), ConfigType::kDouble, formatNumber(def), min, max, {}, std::move(unit), std::move(doc)});
+  return add({std::move(path),
+              ConfigType::kDouble,
+              formatNumber(def),
+              min,
+              max,
+              {},
+              std::move(unit),
+              std::move(doc)});
 }
 
 ConfigSchema& ConfigSchema::addString(std::string path, std::string def, std::string doc) {
@@ -387,12 +436,14 @@ ConfigSchema& ConfigSchema::addEnum(std::string path, std::string def, std::vect
 }
 
 ConfigSchema& ConfigSchema::merge(const ConfigSchema& other) {
-  for (const ConfigKey& key : other.keys_) add(key);
+  for (const ConfigKey& key : other.keys_)
+    add(key);
   return *this;
 }
 
 const ConfigKey* ConfigSchema::find(const std::string& schemaPath) const {
-  auto it = std::find_if(keys_.begin(), keys_.end(), [&](const ConfigKey& k) { return k.path == schemaPath; });
+  auto it =
+      std::find_if(keys_.begin(), keys_.end(), [&](const ConfigKey& k) { return k.path == schemaPath; });
   return it == keys_.end() ? nullptr : &*it;
 }
 
@@ -410,13 +461,15 @@ std::vector<std::string> ConfigSchema::childNames(const std::string& sectionPath
 std::string ConfigSchema::markdown() const {
   std::string out = "| key | type | default | allowed | meaning |\n|---|---|---|---|---|\n";
   std::vector<ConfigKey> sorted = keys_;
-  std::stable_sort(sorted.begin(), sorted.end(), [](const ConfigKey& a, const ConfigKey& b) { return a.path < b.path; });
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const ConfigKey& a, const ConfigKey& b) { return a.path < b.path; });
   for (const ConfigKey& k : sorted) {
     if (k.type == ConfigType::kSection) continue;
     std::string allowed = k.type == ConfigType::kEnum ? joinChoices(k.choices) : rangeText(k);
     if (allowed.empty() && !k.unit.empty()) allowed = k.unit;
     std::string def = k.defaultValue.empty() ? (k.required ? "(required)" : "") : "`" + k.defaultValue + "`";
-    out += "| `" + k.path + "` | " + typeName(k.type) + " | " + def + " | " + allowed + " | " + k.doc + " |\n";
+    out +=
+        "| `" + k.path + "` | " + typeName(k.type) + " | " + def + " | " + allowed + " | " + k.doc + " |\n";
   }
   return out;
 }
@@ -446,8 +499,10 @@ Status applyOverride(YAML::Node& root, const std::string& assignment) {
     value = YAML::Node(valueText);  // not valid YAML: take it as a plain string
   }
   if (!root.IsMap()) {
-    if (root.IsNull() || !root.IsDefined()) root = YAML::Node(YAML::NodeType::Map);
-    else return Error(ErrorCode::kInvalidArgument, "override '" + assignment + "': the config is not a map");
+    if (root.IsNull() || !root.IsDefined())
+      root = YAML::Node(YAML::NodeType::Map);
+    else
+      return Error(ErrorCode::kInvalidArgument, "override '" + assignment + "': the config is not a map");
   }
   YAML::Node cur = root;
   std::string walked;
@@ -455,30 +510,36 @@ Status applyOverride(YAML::Node& root, const std::string& assignment) {
     const PathStep& step = (*steps)[i];
     const bool last = i + 1 == steps->size();
     if (step.isIndex()) {
-      if (step.index < 0) return Error(ErrorCode::kInvalidArgument, "override '" + assignment + "': use a number in []");
+      if (step.index < 0)
+        return Error(ErrorCode::kInvalidArgument, "override '" + assignment + "': use a number in []");
       if (!cur.IsSequence()) {
-        return Error(ErrorCode::kInvalidArgument, "override '" + assignment + "': " + walked + " is not a list");
+        return Error(ErrorCode::kInvalidArgument,
+                     "override '" + assignment + "': " + walked + " is not a list");
       }
       const auto index = static_cast<std::size_t>(step.index);
       if (index > cur.size()) {
         return Error(ErrorCode::kInvalidArgument, "override '" + assignment + "': " + walked + " has only " +
                                                       std::to_string(cur.size()) + " items");
       }
-      if (index == cur.size()) cur.push_back(last ? value : YAML::Node(YAML::NodeType::Map));
-      else if (last) cur[index] = value;
+      if (index == cur.size())
+        cur.push_back(last ? value : YAML::Node(YAML::NodeType::Map));
+      else if (last)
+        cur[index] = value;
       if (!last) cur.reset(cur[index]);
       walked += "[" + std::to_string(index) + "]";
       continue;
     }
     if (cur.IsNull()) cur = YAML::Node(YAML::NodeType::Map);
     if (!cur.IsMap()) {
-      return Error(ErrorCode::kInvalidArgument, "override '" + assignment + "': " + walked + " is a single value, not a section");
+      return Error(ErrorCode::kInvalidArgument,
+                   "override '" + assignment + "': " + walked + " is a single value, not a section");
     }
     if (last) {
       cur[step.name] = value;
     } else {
       if (!cur[step.name].IsDefined() || cur[step.name].IsNull()) {
-        cur[step.name] = (*steps)[i + 1].isIndex() ? YAML::Node(YAML::NodeType::Sequence) : YAML::Node(YAML::NodeType::Map);
+        cur[step.name] = (*steps)[i + 1].isIndex() ? YAML::Node(YAML::NodeType::Sequence)
+                                                   : YAML::Node(YAML::NodeType::Map);
       }
       YAML::Node next = cur[step.name];
       cur.reset(next);
@@ -492,14 +553,18 @@ Status applyOverride(YAML::Node& root, const std::string& assignment) {
 
 Config::Config(YAML::Node root, const ConfigSchema* schema, std::string name, std::string prefix,
                std::string schemaPrefix)
-    : root_(std::move(root)), schema_(schema), name_(std::move(name)), prefix_(std::move(prefix)),
+    : root_(std::move(root)),
+      schema_(schema),
+      name_(std::move(name)),
+      prefix_(std::move(prefix)),
       schemaPrefix_(std::move(schemaPrefix)) {}
 
 std::vector<ConfigProblem> Config::validate(const YAML::Node& root, const ConfigSchema& schema,
                                             const std::string& name) {
   Validator v(schema, name);
   if (root.IsDefined() && !root.IsNull() && !root.IsMap()) {
-    v.problems.push_back({"", name, "the top level must be a map of sections (key: value), not a list or a value"});
+    v.problems.push_back(
+        {"", name, "the top level must be a map of sections (key: value), not a list or a value"});
     return v.problems;
   }
   v.section(root.IsDefined() ? root : YAML::Node(YAML::NodeType::Null), "", "");
@@ -523,14 +588,16 @@ Result<Config> Config::parse(const std::string& text, const std::string& name, c
     if (Status s = applyOverride(root, o); !s) messages.push_back(s.error().message());
   }
   try {
-    for (const ConfigProblem& p : validate(root, schema, name)) messages.push_back(p.toString());
+    for (const ConfigProblem& p : validate(root, schema, name))
+      messages.push_back(p.toString());
   } catch (const YAML::Exception& e) {
     messages.push_back(name + ": " + e.what());
   }
   if (!messages.empty()) {
     std::string all = name + ": " + std::to_string(messages.size()) + " problem" +
                       (messages.size() == 1 ? "" : "s") + " in the configuration:";
-    for (const std::string& m : messages) all += "\n  " + m;
+    for (const std::string& m : messages)
+      all += "\n  " + m;
     return Error(ErrorCode::kInvalidArgument, all);
   }
   return Config(root, &schema, name, "", "");
@@ -546,7 +613,8 @@ Result<Config> Config::load(const std::filesystem::path& path, const ConfigSchem
 const ConfigKey& Config::keyFor(const std::string& path, ConfigType expected) const {
   const ConfigKey* key = schema_->find(schemaPrefix_ + schemaPathOf(path));
   if (!key) throw std::logic_error("config key '" + schemaPrefix_ + path + "' is not in the schema");
-  const bool compatible = key->type == expected || (expected == ConfigType::kString && key->type == ConfigType::kEnum) ||
+  const bool compatible = key->type == expected ||
+                          (expected == ConfigType::kString && key->type == ConfigType::kEnum) ||
                           (expected == ConfigType::kAny);
   if (!compatible) throw std::logic_error("config key '" + key->path + "' is a " + typeName(key->type));
   return *key;
@@ -595,7 +663,9 @@ bool Config::has(const std::string& path) const {
   return n.IsDefined() && !n.IsNull();
 }
 
-YAML::Node Config::node(const std::string& path) const { return lookup(root_, prefix_ + path); }
+YAML::Node Config::node(const std::string& path) const {
+  return lookup(root_, prefix_ + path);
+}
 
 std::size_t Config::size(const std::string& path) const {
   YAML::Node n = lookup(root_, prefix_ + path);

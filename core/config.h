@@ -19,19 +19,31 @@
 
 namespace station {
 
-enum class ConfigType { kBool, kInt, kDouble, kString, kEnum, kDoubleList, kStringList, kSection, kList, kMap, kAny };
+enum class ConfigType {
+  kBool,
+  kInt,
+  kDouble,
+  kString,
+  kEnum,
+  kDoubleList,
+  kStringList,
+  kSection,
+  kList,
+  kMap,
+  kAny
+};
 
 // One key of the schema.
 struct ConfigKey {
-  std::string path;                 // schema path, e.g. "sim.noise.preset" or "rig.heads[].name"
+  std::string path;  // schema path, e.g. "sim.noise.preset" or "rig.heads[].name"
   ConfigType type = ConfigType::kString;
-  std::string defaultValue;         // YAML text of the default; empty = no default
+  std::string defaultValue;                               // YAML text of the default; empty = no default
   double min = -std::numeric_limits<double>::infinity();  // numbers (and list items): inclusive range
   double max = std::numeric_limits<double>::infinity();
-  std::vector<std::string> choices; // kEnum: the allowed values
-  std::string unit;                 // shown in docs and messages ("m", "ms", ...)
-  std::string doc;                  // one line: what it does
-  bool required = false;            // must be present (in every item for keys under [])
+  std::vector<std::string> choices;  // kEnum: the allowed values
+  std::string unit;                  // shown in docs and messages ("m", "ms", ...)
+  std::string doc;                   // one line: what it does
+  bool required = false;             // must be present (in every item for keys under [])
 };
 
 // The set of keys a program accepts. Sections (maps) are implied by the keys below them.
@@ -40,8 +52,8 @@ class ConfigSchema {
   // Adds a key; returns *this for chaining. Parent sections are added implicitly.
   ConfigSchema& add(ConfigKey key);
   ConfigSchema& addBool(std::string path, bool def, std::string doc);
-  ConfigSchema& addInt(std::string path, std::int64_t def, std::int64_t min, std::int64_t max, std::string unit,
-                       std::string doc);
+  ConfigSchema& addInt(std::string path, std::int64_t def, std::int64_t min, std::int64_t max,
+                       std::string unit, std::string doc);
   ConfigSchema& addDouble(std::string path, double def, double min, double max, std::string unit,
                           std::string doc);
   ConfigSchema& addString(std::string path, std::string def, std::string doc);
@@ -102,7 +114,8 @@ class Config {
   const std::string& name() const { return name_; }
 
  private:
-  Config(YAML::Node root, const ConfigSchema* schema, std::string name, std::string prefix, std::string schemaPrefix);
+  Config(YAML::Node root, const ConfigSchema* schema, std::string name, std::string prefix,
+         std::string schemaPrefix);
   const ConfigKey& keyFor(const std::string& path, ConfigType expected) const;
   YAML::Node valueOrDefault(const std::string& path, ConfigType expected) const;
 

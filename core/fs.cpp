@@ -48,7 +48,8 @@ Result<std::string> readFile(const std::filesystem::path& path, std::uintmax_t m
   if (S_ISDIR(st.st_mode)) return Error(ErrorCode::kInvalidArgument, name + " is a directory, not a file");
   if (static_cast<std::uintmax_t>(st.st_size) > maxBytes) {
     return Error(ErrorCode::kInvalidArgument, name + " is " + std::to_string(st.st_size) +
-                                                  " bytes, more than the limit of " + std::to_string(maxBytes));
+                                                  " bytes, more than the limit of " +
+                                                  std::to_string(maxBytes));
   }
   std::string data;
   data.resize(static_cast<std::size_t>(st.st_size));
@@ -107,17 +108,18 @@ Result<std::string> gunzip(std::string_view data, const std::string& name, std::
     stream.avail_out = sizeof buffer;
     rc = inflate(&stream, Z_NO_FLUSH);
     if (rc != Z_OK && rc != Z_STREAM_END) {
-      const std::string why = stream.msg ? stream.msg : (rc == Z_BUF_ERROR ? "truncated data" : "corrupt data");
+      const std::string why =
+          stream.msg ? stream.msg : (rc == Z_BUF_ERROR ? "truncated data" : "corrupt data");
       const auto offset = stream.total_in;
       inflateEnd(&stream);
-      return Error(ErrorCode::kParse, name + ": gzip data broken at compressed byte " + std::to_string(offset) +
-                                          " (" + why + ")");
+      return Error(ErrorCode::kParse, name + ": gzip data broken at compressed byte " +
+                                          std::to_string(offset) + " (" + why + ")");
     }
     out.append(buffer, sizeof buffer - stream.avail_out);
     if (out.size() > maxBytes) {
       inflateEnd(&stream);
-      return Error(ErrorCode::kInvalidArgument, name + ": inflates to more than " + std::to_string(maxBytes) +
-                                                    " bytes; refusing");
+      return Error(ErrorCode::kInvalidArgument,
+                   name + ": inflates to more than " + std::to_string(maxBytes) + " bytes; refusing");
     }
     if (rc == Z_STREAM_END && stream.avail_in > 0) {
       // Concatenated gzip members: continue with the next one.

@@ -22,6 +22,7 @@ Status writeFileAtomic(const std::filesystem::path& path, std::string_view data)
 // Reads a gzip (or plain) file, inflating if it starts with the gzip magic; bounded by maxBytes inflated.
 Result<std::string> readMaybeGzip(const std::filesystem::path& path, std::uintmax_t maxBytes = kMaxReadBytes);
 // Inflates gzip data held in memory (name used in errors); bounded by maxBytes inflated.
-Result<std::string> gunzip(std::string_view data, const std::string& name, std::uintmax_t maxBytes = kMaxReadBytes);
+Result<std::string> gunzip(std::string_view data, const std::string& name,
+                           std::uintmax_t maxBytes = kMaxReadBytes);
 
 }  // namespace station

@@ -38,7 +38,8 @@ Result<cv::Mat> decode(const std::filesystem::path& path, int flags) {
     return Error(ErrorCode::kParse, path.string() + ": not a readable image: " + e.what());
   }
   if (mat.empty()) {
-    return Error(ErrorCode::kParse, path.string() + ": not a readable PNG/JPEG image (corrupt or truncated?)");
+    return Error(ErrorCode::kParse,
+                 path.string() + ": not a readable PNG/JPEG image (corrupt or truncated?)");
   }
   return mat;
 }
@@ -52,9 +53,12 @@ Status writePng(const std::filesystem::path& path, const Image<std::uint8_t>& im
   }
   cv::Mat mat = wrap(image, CV_8U);
   cv::Mat bgr;
-  if (image.channels() == 3) cv::cvtColor(mat, bgr, cv::COLOR_RGB2BGR);
-  else if (image.channels() == 4) cv::cvtColor(mat, bgr, cv::COLOR_RGBA2BGRA);
-  else bgr = mat;
+  if (image.channels() == 3)
+    cv::cvtColor(mat, bgr, cv::COLOR_RGB2BGR);
+  else if (image.channels() == 4)
+    cv::cvtColor(mat, bgr, cv::COLOR_RGBA2BGRA);
+  else
+    bgr = mat;
   return encodeAndWrite(path, bgr);
 }
 
@@ -71,10 +75,14 @@ Result<Image<std::uint8_t>> readImage8(const std::filesystem::path& path, bool k
   cv::Mat m = *mat;
   if (m.depth() != CV_8U) m.convertTo(m, CV_8U, 1.0 / 257.0);
   cv::Mat out;
-  if (m.channels() == 1 && keepGrey) out = m;
-  else if (m.channels() == 1) cv::cvtColor(m, out, cv::COLOR_GRAY2RGB);
-  else if (m.channels() == 4) cv::cvtColor(m, out, cv::COLOR_BGRA2RGB);
-  else cv::cvtColor(m, out, cv::COLOR_BGR2RGB);
+  if (m.channels() == 1 && keepGrey)
+    out = m;
+  else if (m.channels() == 1)
+    cv::cvtColor(m, out, cv::COLOR_GRAY2RGB);
+  else if (m.channels() == 4)
+    cv::cvtColor(m, out, cv::COLOR_BGRA2RGB);
+  else
+    cv::cvtColor(m, out, cv::COLOR_BGR2RGB);
   Image<std::uint8_t> image(out.cols, out.rows, out.channels());
   for (int y = 0; y < out.rows; ++y) {
     std::copy_n(out.ptr<std::uint8_t>(y), static_cast<std::size_t>(out.cols) * out.channels(), image.row(y));
@@ -89,7 +97,8 @@ Result<Image<std::uint16_t>> readPng16(const std::filesystem::path& path) {
     return Error(ErrorCode::kParse, path.string() + ": expected a 16-bit single-channel PNG");
   }
   Image<std::uint16_t> image(mat->cols, mat->rows, 1);
-  for (int y = 0; y < mat->rows; ++y) std::copy_n(mat->ptr<std::uint16_t>(y), mat->cols, image.row(y));
+  for (int y = 0; y < mat->rows; ++y)
+    std::copy_n(mat->ptr<std::uint16_t>(y), mat->cols, image.row(y));
   return image;
 }
 

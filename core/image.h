@@ -15,7 +15,9 @@ class Image {
  public:
   Image() = default;
   Image(int width, int height, int channels = 1, T fill = T{})
-      : width_(width), height_(height), channels_(channels),
+      : width_(width),
+        height_(height),
+        channels_(channels),
         data_(static_cast<std::size_t>(width) * height * channels, fill) {}
 
   int width() const { return width_; }
@@ -46,9 +48,9 @@ class Image {
   std::vector<T> data_;
 };
 
-using ImageRgb8 = Image<std::uint8_t>;     // 3 channels, R G B
-using ImageGray8 = Image<std::uint8_t>;    // 1 channel
-using DepthImage = Image<std::uint16_t>;   // 1 channel, millimetres, 0 = no return
+using ImageRgb8 = Image<std::uint8_t>;    // 3 channels, R G B
+using ImageGray8 = Image<std::uint8_t>;   // 1 channel
+using DepthImage = Image<std::uint16_t>;  // 1 channel, millimetres, 0 = no return
 
 // Writes an 8-bit image with 1 (grey), 3 (RGB) or 4 (RGBA) channels as PNG, atomically.
 Status writePng(const std::filesystem::path& path, const Image<std::uint8_t>& image);

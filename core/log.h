@@ -1,5 +1,6 @@
 #pragma once
-// Logging: one spdlog logger per module sharing one sink; level from options or STATION_LOG; optional JSON lines.
+// Logging: one spdlog logger per module sharing one sink; level from options or STATION_LOG; optional JSON
+// lines.
 
 #include <spdlog/spdlog.h>
 
@@ -12,9 +13,9 @@
 namespace station {
 
 struct LogOptions {
-  std::string level;       // trace|debug|info|warn|error|critical|off; empty = $STATION_LOG, else "info"
-  bool json = false;       // one JSON object per line instead of text
-  std::string file;        // also append to this file when not empty
+  std::string level;  // trace|debug|info|warn|error|critical|off; empty = $STATION_LOG, else "info"
+  bool json = false;  // one JSON object per line instead of text
+  std::string file;   // also append to this file when not empty
 };
 
 // Configures the shared sink and level of every module logger (existing and future). Call once at start;

@@ -8,7 +8,8 @@ namespace station {
 
 Eigen::AlignedBox3d boundingBox(const Mesh& mesh) {
   Eigen::AlignedBox3d box;
-  for (const Vec3& p : mesh.positions) box.extend(p);
+  for (const Vec3& p : mesh.positions)
+    box.extend(p);
   return box;
 }
 
@@ -19,7 +20,8 @@ static Vec3 triangleCross(const Mesh& mesh, const Tri& t) {
 
 double surfaceArea(const Mesh& mesh) {
   double area = 0.0;
-  for (const Tri& t : mesh.triangles) area += 0.5 * triangleCross(mesh, t).norm();
+  for (const Tri& t : mesh.triangles)
+    area += 0.5 * triangleCross(mesh, t).norm();
   return area;
 }
 
@@ -33,7 +35,8 @@ std::vector<Vec3f> computeVertexNormals(const Mesh& mesh) {
   std::vector<Vec3> sum(mesh.positions.size(), Vec3::Zero());
   for (const Tri& t : mesh.triangles) {
     const Vec3 n = triangleCross(mesh, t);  // length = 2 * area: area weighting for free
-    for (int k = 0; k < 3; ++k) sum[t[k]] += n;
+    for (int k = 0; k < 3; ++k)
+      sum[t[k]] += n;
   }
   std::vector<Vec3f> normals(sum.size());
   for (std::size_t i = 0; i < sum.size(); ++i) {
@@ -48,7 +51,8 @@ struct DisjointSets {
   std::vector<std::uint32_t> parent;
   explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
   std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    while (parent[x] != x)
+      x = parent[x] = parent[parent[x]];
     return x;
   }
   void unite(std::uint32_t a, std::uint32_t b) {
@@ -78,7 +82,8 @@ Components connectedComponents(const Mesh& mesh) {
     result.vertexComponent[v] = it->second;
     ++result.vertexCounts[it->second];
   }
-  for (const Tri& t : mesh.triangles) ++result.triangleCounts[result.vertexComponent[t[0]]];
+  for (const Tri& t : mesh.triangles)
+    ++result.triangleCounts[result.vertexComponent[t[0]]];
   return result;
 }
 
@@ -122,7 +127,8 @@ double signedVolume(const Mesh& mesh) {
 }
 
 void transformMesh(Mesh& mesh, const Eigen::Affine3d& transform) {
-  for (Vec3& p : mesh.positions) p = transform * p;
+  for (Vec3& p : mesh.positions)
+    p = transform * p;
   if (!mesh.normals.empty()) {
     const Eigen::Matrix3f normalMatrix = transform.linear().inverse().transpose().cast<float>();
     for (Vec3f& n : mesh.normals) {
@@ -141,13 +147,20 @@ void appendMesh(Mesh& mesh, const Mesh& other) {
   const bool keepUvs = (wasEmpty || mesh.hasUvs()) && other.hasUvs();
   const bool keepGroups = (wasEmpty || mesh.hasGroups() || mesh.triangles.empty()) && other.hasGroups();
   mesh.positions.insert(mesh.positions.end(), other.positions.begin(), other.positions.end());
-  if (keepNormals) mesh.normals.insert(mesh.normals.end(), other.normals.begin(), other.normals.end());
-  else mesh.normals.clear();
-  if (keepColours) mesh.colours.insert(mesh.colours.end(), other.colours.begin(), other.colours.end());
-  else mesh.colours.clear();
-  if (keepUvs) mesh.uvs.insert(mesh.uvs.end(), other.uvs.begin(), other.uvs.end());
-  else mesh.uvs.clear();
-  for (const Tri& t : other.triangles) mesh.triangles.push_back(t + Tri::Constant(offset));
+  if (keepNormals)
+    mesh.normals.insert(mesh.normals.end(), other.normals.begin(), other.normals.end());
+  else
+    mesh.normals.clear();
+  if (keepColours)
+    mesh.colours.insert(mesh.colours.end(), other.colours.begin(), other.colours.end());
+  else
+    mesh.colours.clear();
+  if (keepUvs)
+    mesh.uvs.insert(mesh.uvs.end(), other.uvs.begin(), other.uvs.end());
+  else
+    mesh.uvs.clear();
+  for (const Tri& t : other.triangles)
+    mesh.triangles.push_back(t + Tri::Constant(offset));
   if (keepGroups) {
     for (std::int32_t g : other.triangleGroup) {
       const std::string& name = other.groupNames[static_cast<std::size_t>(g)];

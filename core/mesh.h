@@ -18,13 +18,13 @@ using Rgb8 = Eigen::Matrix<std::uint8_t, 3, 1>;
 // Indexed triangle mesh. Optional arrays are empty or have one entry per vertex (per triangle for
 // triangleGroup). Units are whatever the source used until placed in the world frame (metres).
 struct Mesh {
-  std::vector<Vec3> positions;          // vertex positions
-  std::vector<Tri> triangles;           // counter-clockwise seen from outside
-  std::vector<Vec3f> normals;           // optional, unit length, per vertex
-  std::vector<Rgb8> colours;            // optional, per vertex
-  std::vector<Vec2f> uvs;               // optional, per vertex, [0,1]^2, v up
+  std::vector<Vec3> positions;              // vertex positions
+  std::vector<Tri> triangles;               // counter-clockwise seen from outside
+  std::vector<Vec3f> normals;               // optional, unit length, per vertex
+  std::vector<Rgb8> colours;                // optional, per vertex
+  std::vector<Vec2f> uvs;                   // optional, per vertex, [0,1]^2, v up
   std::vector<std::int32_t> triangleGroup;  // optional, index into groupNames per triangle
-  std::vector<std::string> groupNames;  // names of the groups (OBJ g/o, VRML Shape DEF, X3D DEF)
+  std::vector<std::string> groupNames;      // names of the groups (OBJ g/o, VRML Shape DEF, X3D DEF)
 
   std::size_t vertexCount() const { return positions.size(); }
   std::size_t triangleCount() const { return triangles.size(); }
@@ -55,10 +55,10 @@ Components connectedComponents(const Mesh& mesh);
 
 // Edge statistics that decide whether a mesh is closed and manifold.
 struct EdgeReport {
-  std::size_t edges = 0;           // distinct undirected edges
-  std::size_t boundaryEdges = 0;   // used by exactly one triangle
-  std::size_t nonManifoldEdges = 0;  // used by three or more triangles
-  std::size_t misorientedEdges = 0;  // two triangles traverse it in the same direction
+  std::size_t edges = 0;                // distinct undirected edges
+  std::size_t boundaryEdges = 0;        // used by exactly one triangle
+  std::size_t nonManifoldEdges = 0;     // used by three or more triangles
+  std::size_t misorientedEdges = 0;     // two triangles traverse it in the same direction
   std::size_t degenerateTriangles = 0;  // repeated vertex index or zero area
   bool closed() const { return boundaryEdges == 0 && nonManifoldEdges == 0; }
 };

@@ -35,7 +35,8 @@ void parallelFor(std::size_t count, std::size_t grain, Body&& body) {
   };
   std::vector<std::jthread> threads;
   threads.reserve(workers - 1);
-  for (unsigned i = 1; i < workers; ++i) threads.emplace_back(run);
+  for (unsigned i = 1; i < workers; ++i)
+    threads.emplace_back(run);
   run();
 }
 

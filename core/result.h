@@ -11,17 +11,17 @@ namespace station {
 
 // What kind of failure; callers branch on this, people read the message.
 enum class ErrorCode {
-  kInvalidArgument,  // a value given by the caller or a config is out of range or malformed
-  kNotFound,         // a file, key, device or item does not exist
-  kIo,               // a system call failed (errno attached)
-  kParse,            // a file's content is malformed (message names file and line/offset)
-  kUnsupported,      // a valid request this build or device cannot do
-  kTimeout,          // nothing arrived in time
-  kDisconnected,     // a device went away
-  kEndOfStream,      // a finite source has no more data
-  kCancelled,        // stopped on request
+  kInvalidArgument,     // a value given by the caller or a config is out of range or malformed
+  kNotFound,            // a file, key, device or item does not exist
+  kIo,                  // a system call failed (errno attached)
+  kParse,               // a file's content is malformed (message names file and line/offset)
+  kUnsupported,         // a valid request this build or device cannot do
+  kTimeout,             // nothing arrived in time
+  kDisconnected,        // a device went away
+  kEndOfStream,         // a finite source has no more data
+  kCancelled,           // stopped on request
   kFailedPrecondition,  // called in the wrong state
-  kInternal,         // a bug or an unexpected third-party failure
+  kInternal,            // a bug or an unexpected third-party failure
 };
 
 // Short stable name of a code ("parse", "io", ...), for logs and JSON.
@@ -61,10 +61,10 @@ class [[nodiscard]] Result {
   Result(T&& value) : state_(std::in_place_index<0>, std::move(value)) {}
   Result(Error error) : state_(std::in_place_index<1>, std::move(error)) {}
   template <class U>
-    requires(std::is_constructible_v<T, U&&> && !std::is_same_v<std::remove_cvref_t<U>, T> &&
-             !std::is_same_v<std::remove_cvref_t<U>, Error> &&
-             !std::is_same_v<std::remove_cvref_t<U>, Result<T>>)
-  Result(U&& value) : state_(std::in_place_index<0>, T(std::forward<U>(value))) {}
+  requires(std::is_constructible_v<T, U&&> && !std::is_same_v<std::remove_cvref_t<U>, T> &&
+           !std::is_same_v<std::remove_cvref_t<U>, Error> &&
+           !std::is_same_v<std::remove_cvref_t<U>, Result<T>>) Result(U&& value)
+      : state_(std::in_place_index<0>, T(std::forward<U>(value))) {}
 
   bool has_value() const { return state_.index() == 0; }
   explicit operator bool() const { return has_value(); }
@@ -107,22 +107,23 @@ class [[nodiscard]] Result<void> {
 using Status = Result<void>;
 
 // Success for Result<void>.
-inline Status ok() { return {}; }
+inline Status ok() {
+  return {};
+}
 
 }  // namespace station
 
 // Evaluates a Result expression; returns its Error from the enclosing function on failure.
-#define STATION_TRY(expr)                       \
-  do {                                          \
-    auto&& station_try_result_ = (expr);        \
+#define STATION_TRY(expr)                                         \
+  do {                                                            \
+    auto&& station_try_result_ = (expr);                          \
     if (!station_try_result_) return station_try_result_.error(); \
   } while (0)
 
 // Declares `var` from a Result expression's value, or returns its Error.
-#define STATION_ASSIGN_OR_RETURN(var, expr)                 \
-  auto STATION_CONCAT_(station_r_, __LINE__) = (expr);      \
-  if (!STATION_CONCAT_(station_r_, __LINE__))               \
-    return STATION_CONCAT_(station_r_, __LINE__).error();   \
+#define STATION_ASSIGN_OR_RETURN(var, expr)                                                         \
+  auto STATION_CONCAT_(station_r_, __LINE__) = (expr);                                              \
+  if (!STATION_CONCAT_(station_r_, __LINE__)) return STATION_CONCAT_(station_r_, __LINE__).error(); \
   var = std::move(*STATION_CONCAT_(station_r_, __LINE__))
 #define STATION_CONCAT_INNER_(a, b) a##b
 #define STATION_CONCAT_(a, b) STATION_CONCAT_INNER_(a, b)

@@ -7,20 +7,28 @@ namespace station {
 
 double metresPerUnit(LengthUnit unit) {
   switch (unit) {
-    case LengthUnit::kMetre: return 1.0;
-    case LengthUnit::kDecimetre: return 0.1;
-    case LengthUnit::kCentimetre: return 0.01;
-    case LengthUnit::kMillimetre: return 0.001;
+    case LengthUnit::kMetre:
+      return 1.0;
+    case LengthUnit::kDecimetre:
+      return 0.1;
+    case LengthUnit::kCentimetre:
+      return 0.01;
+    case LengthUnit::kMillimetre:
+      return 0.001;
   }
   return 1.0;
 }
 
 const char* unitName(LengthUnit unit) {
   switch (unit) {
-    case LengthUnit::kMetre: return "m";
-    case LengthUnit::kDecimetre: return "dm";
-    case LengthUnit::kCentimetre: return "cm";
-    case LengthUnit::kMillimetre: return "mm";
+    case LengthUnit::kMetre:
+      return "m";
+    case LengthUnit::kDecimetre:
+      return "dm";
+    case LengthUnit::kCentimetre:
+      return "cm";
+    case LengthUnit::kMillimetre:
+      return "mm";
   }
   return "?";
 }
@@ -28,8 +36,10 @@ const char* unitName(LengthUnit unit) {
 std::optional<LengthUnit> parseUnit(std::string_view t) {
   if (t == "m" || t == "metre" || t == "metres" || t == "meter" || t == "meters") return LengthUnit::kMetre;
   if (t == "dm" || t == "decimetre" || t == "decimetres" || t == "decimeters") return LengthUnit::kDecimetre;
-  if (t == "cm" || t == "centimetre" || t == "centimetres" || t == "centimeters") return LengthUnit::kCentimetre;
-  if (t == "mm" || t == "millimetre" || t == "millimetres" || t == "millimeters") return LengthUnit::kMillimetre;
+  if (t == "cm" || t == "centimetre" || t == "centimetres" || t == "centimeters")
+    return LengthUnit::kCentimetre;
+  if (t == "mm" || t == "millimetre" || t == "millimetres" || t == "millimeters")
+    return LengthUnit::kMillimetre;
   return std::nullopt;
 }
 
@@ -39,7 +49,8 @@ Result<LengthUnit> detectUnitFromHeight(double extent) {
     return Error(ErrorCode::kInvalidArgument, "cannot detect units: the mesh has no height");
   }
   // Ranges do not overlap (factor 10 between units, 5x span), so at most one unit fits.
-  for (LengthUnit u : {LengthUnit::kMetre, LengthUnit::kDecimetre, LengthUnit::kCentimetre, LengthUnit::kMillimetre}) {
+  for (LengthUnit u :
+       {LengthUnit::kMetre, LengthUnit::kDecimetre, LengthUnit::kCentimetre, LengthUnit::kMillimetre}) {
     const double metres = extent * metresPerUnit(u);
     if (metres >= kMinHeightM && metres <= kMaxHeightM) return u;
   }

@@ -14,12 +14,14 @@ int runStation(const std::vector<std::string>& args, std::ostream& out, std::ost
   CLI::App app{"station: turns a booth capture of a visitor into one animatable H-Anim body", "station"};
   app.require_subcommand(1);
   LogOptions logOptions;
-  app.add_option("--log-level", logOptions.level, "trace|debug|info|warn|error|off (default: $STATION_LOG or info)");
+  app.add_option("--log-level", logOptions.level,
+                 "trace|debug|info|warn|error|off (default: $STATION_LOG or info)");
   app.add_flag("--log-json", logOptions.json, "log as JSON lines");
   app.add_option("--log-file", logOptions.file, "also append the log to this file");
 
   CommandAction action;
-  auto* version = app.add_subcommand("version", "print the station version and the versions it was built with");
+  auto* version =
+      app.add_subcommand("version", "print the station version and the versions it was built with");
   version->callback([&] {
     action = [](std::ostream& o, std::ostream&) {
       o << "station " << STATION_VERSION << "\n";
@@ -40,7 +42,8 @@ int runStation(const std::vector<std::string>& args, std::ostream& out, std::ost
     out << app.help("", CLI::AppFormatMode::All);
     return kExitOk;
   } catch (const CLI::ParseError& e) {
-    err << "station: " << e.what() << "\n" << "Run 'station --help' for the commands and options.\n";
+    err << "station: " << e.what() << "\n"
+        << "Run 'station --help' for the commands and options.\n";
     return kExitUsage;
   }
   if (Status s = setupLogging(logOptions); !s) {

@@ -84,7 +84,8 @@ int runGeneric(const GenericOptions& options, std::ostream& out, std::ostream& e
       return exitCodeFor(clip.error());
     }
     if (!clip->report.unknownJoints.empty()) {
-      log->info("{}: {} joints not mapped to H-Anim (ignored)", options.motion, clip->report.unknownJoints.size());
+      log->info("{}: {} joints not mapped to H-Anim (ignored)", options.motion,
+                clip->report.unknownJoints.size());
     }
     motion = std::move(clip->motion);
   }
@@ -93,11 +94,15 @@ int runGeneric(const GenericOptions& options, std::ostream& out, std::ostream& e
     return exitCodeFor(motion.error());
   }
   const exporter::AvatarExport avatar = exporter::genericAvatar(&*motion);
-  const std::pair<std::string, Status (*)(const std::filesystem::path&, const exporter::AvatarExport&)> exports[] = {
-      {stem + ".wrl", [](const std::filesystem::path& p, const exporter::AvatarExport& a) { return exporter::writeWrl(p, a); }},
-      {stem + ".x3d", [](const std::filesystem::path& p, const exporter::AvatarExport& a) { return exporter::writeX3d(p, a); }},
-      {stem + ".glb", [](const std::filesystem::path& p, const exporter::AvatarExport& a) { return exporter::writeGlb(p, a); }},
-  };
+  const std::pair<std::string, Status (*)(const std::filesystem::path&, const exporter::AvatarExport&)>
+      exports[] = {
+          {stem + ".wrl", [](const std::filesystem::path& p,
+                             const exporter::AvatarExport& a) { return exporter::writeWrl(p, a); }},
+          {stem + ".x3d", [](const std::filesystem::path& p,
+                             const exporter::AvatarExport& a) { return exporter::writeX3d(p, a); }},
+          {stem + ".glb", [](const std::filesystem::path& p,
+                             const exporter::AvatarExport& a) { return exporter::writeGlb(p, a); }},
+      };
   for (const auto& [name, write] : exports) {
     if (Status s = write(dir / name, avatar); !s) {
       err << "station generic: " << s.error().toString() << "\n";
@@ -143,10 +148,11 @@ int runGeneric(const GenericOptions& options, std::ostream& out, std::ostream& e
 
 void addGenericCommand(CLI::App& app, CommandAction& action) {
   auto options = std::make_shared<GenericOptions>();
-  auto* cmd =
-      app.add_subcommand("generic", "write the generic structured H-Anim body (.wrl .x3d .glb, PLY, OBJ, structure JSON)");
+  auto* cmd = app.add_subcommand(
+      "generic", "write the generic structured H-Anim body (.wrl .x3d .glb, PLY, OBJ, structure JSON)");
   cmd->add_option("--out", options->out, "output directory (created if missing)")->required();
-  cmd->add_option("--motion", options->motion, "BVH clip to animate the exports with (default: built-in walk)");
+  cmd->add_option("--motion", options->motion,
+                  "BVH clip to animate the exports with (default: built-in walk)");
   cmd->add_option("--fps", options->fps, "frame rate of the exported motion")->check(CLI::Range(1.0, 240.0));
   cmd->add_flag("--previews", options->previews, "also render front, side and back PNG previews");
   cmd->add_flag("!--no-check", options->check, "skip the closed-manifold / self-intersection check");

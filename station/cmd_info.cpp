@@ -27,8 +27,10 @@ int runInfo(const InfoOptions& options, std::ostream& out, std::ostream& err) {
   const Eigen::AlignedBox3d box = boundingBox(*mesh);
   const Eigen::Vector3d size = box.sizes();
   int upAxis = 1;
-  if (options.up == "z") upAxis = 2;
-  else if (options.up == "auto") size.maxCoeff(&upAxis);
+  if (options.up == "z")
+    upAxis = 2;
+  else if (options.up == "auto")
+    size.maxCoeff(&upAxis);
   auto unit = resolveUnit(options.units, size[upAxis]);
   const EdgeReport edges = analyseEdges(*mesh);
   const Components components = connectedComponents(*mesh);
@@ -59,12 +61,12 @@ int runInfo(const InfoOptions& options, std::ostream& out, std::ostream& err) {
     } else {
       out << "height:      unknown: " << unit.error().message() << "\n";
     }
-    out << "closed:      " << (edges.closed() ? "yes" : "no") << " (" << edges.boundaryEdges << " boundary edges, "
-        << edges.nonManifoldEdges << " non-manifold edges)\n";
+    out << "closed:      " << (edges.closed() ? "yes" : "no") << " (" << edges.boundaryEdges
+        << " boundary edges, " << edges.nonManifoldEdges << " non-manifold edges)\n";
     out << "components:  " << components.count() << "\n";
     out << "attributes:  " << (mesh->hasNormals() ? "normals " : "") << (mesh->hasColours() ? "colours " : "")
-        << (mesh->hasUvs() ? "uvs " : "") << (mesh->hasGroups() ? std::to_string(mesh->groupNames.size()) + " groups" : "")
-        << "\n";
+        << (mesh->hasUvs() ? "uvs " : "")
+        << (mesh->hasGroups() ? std::to_string(mesh->groupNames.size()) + " groups" : "") << "\n";
   }
   if (!unit && options.units != "auto") {
     err << "station info: " << unit.error().message() << "\n";
@@ -77,11 +79,13 @@ int runInfo(const InfoOptions& options, std::ostream& out, std::ostream& err) {
 
 void addInfoCommand(CLI::App& app, CommandAction& action) {
   auto options = std::make_shared<InfoOptions>();
-  auto* cmd = app.add_subcommand("info", "print vertex and triangle counts, size, units and closedness of a mesh file");
+  auto* cmd = app.add_subcommand(
+      "info", "print vertex and triangle counts, size, units and closedness of a mesh file");
   cmd->add_option("file", options->file, "mesh file: .obj .ply .stl .wrl .wrz .x3d")->required();
   cmd->add_option("--units", options->units, "unit of the file: auto, m, dm, cm or mm")
       ->check(CLI::IsMember({"auto", "m", "dm", "cm", "mm"}));
-  cmd->add_option("--up", options->up, "up axis: auto (largest extent), y or z")->check(CLI::IsMember({"auto", "y", "z"}));
+  cmd->add_option("--up", options->up, "up axis: auto (largest extent), y or z")
+      ->check(CLI::IsMember({"auto", "y", "z"}));
   cmd->add_flag("--json", options->json, "print one JSON object");
   cmd->callback([options, &action] {
     action = [options](std::ostream& out, std::ostream& err) { return runInfo(*options, out, err); };

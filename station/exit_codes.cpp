@@ -5,11 +5,15 @@ namespace station {
 int exitCodeFor(const Error& error) {
   switch (error.code()) {
     case ErrorCode::kInvalidArgument:
-    case ErrorCode::kParse: return kExitBadInput;
-    case ErrorCode::kNotFound: return kExitNotFound;
+    case ErrorCode::kParse:
+      return kExitBadInput;
+    case ErrorCode::kNotFound:
+      return kExitNotFound;
     case ErrorCode::kTimeout:
-    case ErrorCode::kDisconnected: return kExitDevice;
-    default: return kExitFailure;
+    case ErrorCode::kDisconnected:
+      return kExitDevice;
+    default:
+      return kExitFailure;
   }
 }
 

@@ -8,14 +8,22 @@ namespace {
 ConfigSchema schema() {
   ConfigSchema s;
   s.addInt("sim.seed", 1, 0, 1000000, "", "random seed");
-  s.addEnum("sim.noise.preset", "structured-light", {"ideal", "structured-light", "tof", "harsh"}, "noise model");
+  s.addEnum("sim.noise.preset", "structured-light", {"ideal", "structured-light", "tof", "harsh"},
+            "noise model");
   s.addDouble("sim.noise.scale", 1.0, 0.0, 5.0, "", "multiplies every noise amplitude");
   s.addBool("fitting.refine.enabled", true, "refine onto the range scan");
   s.addString("visitor.label", "", "free text shown in the session list");
   s.addString("capture.devices[].driver", "sim", "driver name");
   s.addInt("capture.devices[].frames", 1, 1, 100, "", "frames to capture");
   s.add({"capture.devices[].name", ConfigType::kString, "", -INFINITY, INFINITY, {}, "", "device id", true});
-  s.add({"capture.devices[].position", ConfigType::kDoubleList, "[0, 0, 0]", -10, 10, {}, "m", "where it stands"});
+  s.add({"capture.devices[].position",
+         ConfigType::kDoubleList,
+         "[0, 0, 0]",
+         -10,
+         10,
+         {},
+         "m",
+         "where it stands"});
   s.add({"sim.body.pose", ConfigType::kMap, "", -INFINITY, INFINITY, {}, "", "joint rotations"});
   return s;
 }
@@ -40,7 +48,8 @@ TEST(Config, DefaultsAndValues) {
 TEST(Config, ListsOfSections) {
   const ConfigSchema s = schema();
   auto c = Config::parse(
-      "capture:\n  devices:\n    - {name: a, frames: 3, position: [1, 2, 3]}\n    - {name: b}\n", "t.yaml", s);
+      "capture:\n  devices:\n    - {name: a, frames: 3, position: [1, 2, 3]}\n    - {name: b}\n", "t.yaml",
+      s);
   ASSERT_TRUE(c) << c.error().message();
   ASSERT_EQ(c->size("capture.devices"), 2u);
   const Config first = c->item("capture.devices", 0);
@@ -55,32 +64,35 @@ TEST(Config, EveryProblemReportedAtOnce) {
   const ConfigSchema s = schema();
   const std::string text =
       "sim:\n"
-      "  sede: 4\n"                  // unknown key, did you mean seed
+      "  sede: 4\n"  // unknown key, did you mean seed
       "  noise:\n"
       "    preset: structured-lite\n"  // bad enum, did you mean
       "    scale: 9\n"                 // out of range
       "fitting:\n"
       "  refine:\n"
-      "    enabled: maybe\n"           // not a bool
+      "    enabled: maybe\n"  // not a bool
       "capture:\n"
       "  devices:\n"
-      "    - {frames: 0}\n";           // out of range and missing required name
+      "    - {frames: 0}\n";  // out of range and missing required name
   auto c = Config::parse(text, "booth.yaml", s);
   ASSERT_FALSE(c);
   const std::string m = c.error().message();
   EXPECT_NE(m.find("6 problems"), std::string::npos) << m;
-  EXPECT_NE(m.find("booth.yaml:2:3: sim.sede: unknown key; did you mean 'sim.seed'?"), std::string::npos) << m;
+  EXPECT_NE(m.find("booth.yaml:2:3: sim.sede: unknown key; did you mean 'sim.seed'?"), std::string::npos)
+      << m;
   EXPECT_NE(m.find("did you mean 'structured-light'"), std::string::npos) << m;
   EXPECT_NE(m.find("sim.noise.scale: 9 is out of range (allowed: 0 to 5)"), std::string::npos) << m;
   EXPECT_NE(m.find("fitting.refine.enabled: 'maybe' is not true or false"), std::string::npos) << m;
-  EXPECT_NE(m.find("capture.devices[0].frames: 0 is out of range (allowed: 1 to 100)"), std::string::npos) << m;
+  EXPECT_NE(m.find("capture.devices[0].frames: 0 is out of range (allowed: 1 to 100)"), std::string::npos)
+      << m;
   EXPECT_NE(m.find("capture.devices[0].name: is required but missing"), std::string::npos) << m;
 }
 
 TEST(Config, OverridesWinAndAreChecked) {
   const ConfigSchema s = schema();
-  auto c = Config::parse("sim: {seed: 1}\n", "t.yaml", s,
-                         {"sim.seed=9", "sim.noise.preset=tof", "capture.devices[0].name=x", "capture.devices[0].frames=5"});
+  auto c = Config::parse(
+      "sim: {seed: 1}\n", "t.yaml", s,
+      {"sim.seed=9", "sim.noise.preset=tof", "capture.devices[0].name=x", "capture.devices[0].frames=5"});
   ASSERT_TRUE(c) << c.error().message();
   EXPECT_EQ(c->getInt("sim.seed"), 9);
   EXPECT_EQ(c->getString("sim.noise.preset"), "tof");

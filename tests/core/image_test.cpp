@@ -11,7 +11,8 @@ namespace {
 TEST(Image, DepthPngIsLossless) {
   DepthImage depth(37, 21, 1);
   for (int y = 0; y < depth.height(); ++y)
-    for (int x = 0; x < depth.width(); ++x) depth.at(x, y) = static_cast<std::uint16_t>(x * 1777 + y * 31);
+    for (int x = 0; x < depth.width(); ++x)
+      depth.at(x, y) = static_cast<std::uint16_t>(x * 1777 + y * 31);
   const auto dir = testing::makeTempDir("img");
   ASSERT_TRUE(writePng16(dir / "d.png", depth));
   auto back = readPng16(dir / "d.png");

@@ -13,7 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     s.addEnum("sim.noise.preset", "ideal", {"ideal", "tof"}, "preset");
     s.addString("capture.devices[].driver", "sim", "driver");
     s.addInt("capture.devices[].frames", 1, 1, 100, "", "frames");
-    s.add({"capture.devices[].pose", station::ConfigType::kDoubleList, "[0, 0, 0]", -10, 10, {}, "m", "pose"});
+    s.add(
+        {"capture.devices[].pose", station::ConfigType::kDoubleList, "[0, 0, 0]", -10, 10, {}, "m", "pose"});
     return s;
   }();
   const std::string text(reinterpret_cast<const char*>(data), size);

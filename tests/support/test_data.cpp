@@ -28,7 +28,9 @@ std::optional<std::filesystem::path> sharedDataFile(const std::string& relative)
   return file;
 }
 
-std::filesystem::path repoTestData() { return std::filesystem::path(STATION_SOURCE_DIR) / "tests" / "data"; }
+std::filesystem::path repoTestData() {
+  return std::filesystem::path(STATION_SOURCE_DIR) / "tests" / "data";
+}
 
 std::filesystem::path makeTempDir(const std::string& tag) {
   std::random_device rd;

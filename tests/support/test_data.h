@@ -21,8 +21,9 @@ std::filesystem::path makeTempDir(const std::string& tag);
 }  // namespace station::testing
 
 // Declares `var` as the path of a shared data file, or skips the test with a message when it is absent.
-#define STATION_REQUIRE_SHARED(var, relative)                                                        \
-  auto var##_optional = ::station::testing::sharedDataFile(relative);                               \
-  if (!var##_optional) GTEST_SKIP() << "shared data file " << (relative)                             \
-                                    << " not found (set STATION_DATA_DIR or put ../shared/data beside the repo)"; \
+#define STATION_REQUIRE_SHARED(var, relative)                                                  \
+  auto var##_optional = ::station::testing::sharedDataFile(relative);                          \
+  if (!var##_optional)                                                                         \
+    GTEST_SKIP() << "shared data file " << (relative)                                          \
+                 << " not found (set STATION_DATA_DIR or put ../shared/data beside the repo)"; \
   const std::filesystem::path var = *var##_optional

@@ -137,10 +137,17 @@ BendResult bend(const BendCase& c, SkinningMethod method) {
 }
 
 // Bends that still fold or lose volume with the current generic body weights (see the skip message).
-const std::set<std::string> kKnownFailing = {
-    "l_knee flexion",         "r_knee flexion",         "l_hip flexion", "r_hip flexion",
-    "l_hip abduction",        "r_hip abduction",        "l_midtarsal toe extension",
-    "r_midtarsal toe extension", "vl5 forward bend",    "skullbase nod", "sacroiliac pelvis tilt"};
+const std::set<std::string> kKnownFailing = {"l_knee flexion",
+                                             "r_knee flexion",
+                                             "l_hip flexion",
+                                             "r_hip flexion",
+                                             "l_hip abduction",
+                                             "r_hip abduction",
+                                             "l_midtarsal toe extension",
+                                             "r_midtarsal toe extension",
+                                             "vl5 forward bend",
+                                             "skullbase nod",
+                                             "sacroiliac pelvis tilt"};
 
 class GenericBodyBend : public ::testing::TestWithParam<BendCase> {};
 
