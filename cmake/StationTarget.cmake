@@ -4,6 +4,10 @@ function(station_target_settings target)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                            -Wconversion-null -Wno-sign-compare)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 raises a false -Wrestrict inside libstdc++'s std::string concatenation at -O3 (GCC bug 105329).
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(STATION_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

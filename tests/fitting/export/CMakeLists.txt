@@ -3,8 +3,8 @@
 station_test(NAME export_test LABEL fitting
   SOURCES export_test.cpp
   DEPS station::export station::meshio pugixml::pugixml nlohmann_json::nlohmann_json)
-# GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex when ASan instrumentation meets -O2.
-if(STATION_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+# GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex when optimising (worst with ASan).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(export_test PRIVATE -Wno-maybe-uninitialized)
 endif()
 
