@@ -6,7 +6,7 @@ SHELL := /bin/bash
 JOBS ?= $(shell nproc)
 BUILD ?= build
 FUZZ_SECONDS ?= 60
-CMAKE_COMMON := -G Ninja -DSTATION_WERROR=ON
+CMAKE_COMMON := -G Ninja
 PACKAGES_FILE := .ci/debian-packages.txt
 
 .PHONY: demo test deps build release fuzz bench format format-check clean
@@ -17,7 +17,7 @@ demo: release
 
 ## test: build with AddressSanitizer + UBSan and run the whole ctest suite.
 test: deps
-	@[ -f $(BUILD)/asan/build.ninja ] || cmake -S . -B $(BUILD)/asan $(CMAKE_COMMON) \
+	@[ -f $(BUILD)/asan/build.ninja ] || cmake -S . -B $(BUILD)/asan $(CMAKE_COMMON) -DSTATION_WERROR=ON \
 	    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTATION_SANITIZE=ON -DSTATION_BENCH=ON
 	cmake --build $(BUILD)/asan -j$(JOBS)
 	cd $(BUILD)/asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
@@ -30,7 +30,8 @@ deps:
 	@command -v npm >/dev/null || tools/install-deps.sh <(printf 'nodejs\nnpm\n')
 	@tools/install-viewers.sh
 
-## release: optimised build used by the demo and the benchmarks.
+## release: optimised build used by the demo and the benchmarks. Warnings are errors in `make test`, not here:
+## GCC 12 at -O3 raises false maybe-uninitialized/restrict warnings inside Eigen and libstdc++.
 release: deps
 	@[ -f $(BUILD)/release/build.ninja ] || cmake -S . -B $(BUILD)/release $(CMAKE_COMMON) -DCMAKE_BUILD_TYPE=Release
 	cmake --build $(BUILD)/release -j$(JOBS)
