@@ -298,6 +298,26 @@ void RecordingWriter::discard() {
   }
 }
 
+Status RecordingWriter::writeFrameRecord(const FrameHeader& header, std::uint8_t pixelFormat, int width,
+                                         int height, bool compress, std::string raw) {
+  Encoder e;
+  encodeHeader(e, header);
+  e.u8(pixelFormat);
+  compress = compress && !raw.empty();
+  e.u8(compress ? kZlib : kRaw);
+  e.u8(0);
+  e.i32(width);
+  e.i32(height);
+  if (compress) {
+    STATION_ASSIGN_OR_RETURN(raw, deflateBytes(raw, options_.zlibLevel));
+  }
+  e.u32(static_cast<std::uint32_t>(raw.size()));
+  e.bytes(raw);
+  STATION_TRY(writeRecord(kFrameRecord, e.data()));
+  ++frameCount_;
+  return ok();
+}
+
 Status RecordingWriter::writeRecord(std::uint32_t type, const std::string& payload) {
   if (closed_ || fd_ < 0) {
     return Error(ErrorCode::kFailedPrecondition, "recording " + path_.string() + " is already closed");
@@ -361,22 +381,8 @@ Status RecordingWriter::writeFrame(const RangeFrame& frame) {
     raw.push_back(static_cast<char>(v & 0xff));
     raw.push_back(static_cast<char>(v >> 8));
   }
-  Encoder e;
-  encodeHeader(e, frame);
-  e.u8(kDepth16);
-  const bool compress = options_.compressDepth && !raw.empty();
-  e.u8(compress ? kZlib : kRaw);
-  e.u8(0);
-  e.i32(frame.depth.width());
-  e.i32(frame.depth.height());
-  if (compress) {
-    STATION_ASSIGN_OR_RETURN(raw, deflateBytes(raw, options_.zlibLevel));
-  }
-  e.u32(static_cast<std::uint32_t>(raw.size()));
-  e.bytes(raw);
-  STATION_TRY(writeRecord(kFrameRecord, e.data()));
-  ++frameCount_;
-  return ok();
+  return writeFrameRecord(frame, kDepth16, frame.depth.width(), frame.depth.height(), options_.compressDepth,
+                          std::move(raw));
 }
 
 Status RecordingWriter::writeFrame(const PhotoFrame& frame) {
@@ -388,22 +394,8 @@ Status RecordingWriter::writeFrame(const PhotoFrame& frame) {
                                                   " channels cannot be recorded (3 expected)");
   }
   std::string raw(reinterpret_cast<const char*>(frame.rgb.data()), frame.rgb.size());
-  Encoder e;
-  encodeHeader(e, frame);
-  e.u8(kRgb8);
-  const bool compress = options_.compressPhotos && !raw.empty();
-  e.u8(compress ? kZlib : kRaw);
-  e.u8(0);
-  e.i32(frame.rgb.width());
-  e.i32(frame.rgb.height());
-  if (compress) {
-    STATION_ASSIGN_OR_RETURN(raw, deflateBytes(raw, options_.zlibLevel));
-  }
-  e.u32(static_cast<std::uint32_t>(raw.size()));
-  e.bytes(raw);
-  STATION_TRY(writeRecord(kFrameRecord, e.data()));
-  ++frameCount_;
-  return ok();
+  return writeFrameRecord(frame, kRgb8, frame.rgb.width(), frame.rgb.height(), options_.compressPhotos,
+                          std::move(raw));
 }
 
 Status RecordingWriter::writeEvent(const Error& event, std::int64_t hostTimeNs) {

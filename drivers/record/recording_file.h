@@ -81,6 +81,9 @@ class RecordingWriter {
  private:
   RecordingWriter() = default;
   Status writeRecord(std::uint32_t type, const std::string& payload);
+  // One frame record: header, pixel format, compression flag, size, then the (optionally deflated) pixels.
+  Status writeFrameRecord(const FrameHeader& header, std::uint8_t pixelFormat, int width, int height,
+                          bool compress, std::string raw);
   void discard();
 
   std::filesystem::path path_;     // final name
