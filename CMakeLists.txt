@@ -9,6 +9,11 @@ option(STATION_TESTS "Build the GoogleTest suites" ON)
 option(STATION_BENCH "Build the Google Benchmark binaries" ON)
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# ccache, when installed, shares compiled objects between build trees (developer machines; CI does not need it).
+find_program(STATION_CCACHE ccache)
+if(STATION_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_NOHASHDIR=1 CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} ${STATION_CCACHE})
+endif()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()

@@ -1,0 +1,4 @@
+# fitting/avatar: one visitor's body on the generic structure (shape + capture pose), posing and inverse skinning.
+station_library(NAME avatar
+  SOURCES avatar.cpp
+  PUBLIC_DEPS station::core station::hanim station::body station::animation Eigen3::Eigen)

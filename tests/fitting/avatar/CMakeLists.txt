@@ -1,0 +1,3 @@
+station_test(NAME avatar_test LABEL fitting
+  SOURCES avatar_test.cpp
+  DEPS station::avatar)
