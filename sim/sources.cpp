@@ -103,6 +103,8 @@ ConfigSchema simDriverSchema() {
            "sim fault: disconnect after this many frames (-1 = never)");
   s.addInt("capture.devices[].sim.end_after", -1, -1, 1'000'000'000, "frames",
            "sim: a finite capture of this many frames, then end of stream (-1 = endless)");
+  s.addInt("capture.devices[].sim.plate_frames", 0, 0, 100, "frames",
+           "sim camera: the first frames of each run show the empty booth (a background plate)");
   s.addInt("capture.devices[].sim.slow_ms", 0, 0, 60000, "ms", "sim fault: extra latency per frame");
   s.addInt("capture.devices[].sim.reconnect_after_ms", -1, -1, 3'600'000, "ms",
            "sim fault: a disconnected device can be configured again after this (-1 = never)");
@@ -196,8 +198,12 @@ void SimRangeSource::doStop() {}
 // ---- photo ----
 
 SimPhotoSource::SimPhotoSource(DeviceInfo info, std::shared_ptr<const SimBooth> booth, std::size_t photo,
-                               FaultOptions faults)
-    : PhotoSource(std::move(info)), booth_(std::move(booth)), photo_(photo), faults_(std::move(faults)) {}
+                               FaultOptions faults, int plateFrames)
+    : PhotoSource(std::move(info)),
+      booth_(std::move(booth)),
+      photo_(photo),
+      faults_(std::move(faults)),
+      plateFrames_(plateFrames) {}
 
 SimPhotoSource::~SimPhotoSource() {
   (void)stop();
@@ -230,14 +236,18 @@ Result<PhotoFrame> SimPhotoSource::doRead(int timeoutMs) {
   const FaultAction action = faults_.nextRead(timeoutMs, nowMs());
   if (auto error = faultError(action, info(), faults_, timeoutMs)) return *error;
   sleepMs(faults_.options().slowMs);
-  STATION_ASSIGN_OR_RETURN(auto photo, booth_->photo(photo_));
   PhotoFrame frame;
+  if (sequence_ < static_cast<std::uint64_t>(plateFrames_)) {
+    STATION_ASSIGN_OR_RETURN(frame.rgb, booth_->backgroundPlate(photo_));
+  } else {
+    STATION_ASSIGN_OR_RETURN(auto photo, booth_->photo(photo_));
+    frame.rgb = *photo;
+  }
   frame.deviceId = info().id;
   frame.sequence = sequence_;
   frame.sensorTimeNs = static_cast<std::int64_t>(sequence_ + 1) * 100'000'000;
   ++sequence_;
   frame.hostTimeNs = steadyNowNs();
-  frame.rgb = *photo;
   if (action == FaultAction::kDeliverCorrupt) {
     frame.status = FrameStatus::kCorrupt;
     const int h = frame.rgb.height();
@@ -293,7 +303,8 @@ Status registerSimDrivers(DriverRegistry& registry, SimBoothProvider boothProvid
         }
         STATION_ASSIGN_OR_RETURN(FaultOptions faults, faultOptionsFromConfig(device));
         return std::unique_ptr<PhotoSource>(
-            new SimPhotoSource(info(device, DeviceKind::kPhoto), booth, *photo, std::move(faults)));
+            new SimPhotoSource(info(device, DeviceKind::kPhoto), booth, *photo, std::move(faults),
+                               static_cast<int>(device.getInt("sim.plate_frames"))));
       });
 }
 

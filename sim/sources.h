@@ -46,11 +46,12 @@ class SimRangeSource : public RangeSource {
   std::uint64_t sequence_ = 0;
 };
 
-// A simulated camera: every frame is the booth's photo of that camera.
+// A simulated camera: every frame is the booth's photo of that camera. The first `plateFrames` frames of
+// each run show the empty booth (the visitor steps in after the background plate is taken).
 class SimPhotoSource : public PhotoSource {
  public:
   SimPhotoSource(DeviceInfo info, std::shared_ptr<const SimBooth> booth, std::size_t photo,
-                 FaultOptions faults);
+                 FaultOptions faults, int plateFrames = 0);
   ~SimPhotoSource() override;
 
  private:
@@ -63,6 +64,7 @@ class SimPhotoSource : public PhotoSource {
   std::shared_ptr<const SimBooth> booth_;
   std::size_t photo_;
   FaultInjector faults_;
+  int plateFrames_ = 0;
   std::uint64_t sequence_ = 0;
 };
 

@@ -1,0 +1,3 @@
+station_test(NAME capture_test LABEL acquisition
+  SOURCES capture_test.cpp
+  DEPS station::capture station::sim)
