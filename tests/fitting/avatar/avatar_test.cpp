@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "fitting/avatar/avatar.h"
+#include "fitting/avatar/avatar_io.h"
 #include "fitting/hanim/hanim.h"
 
 namespace station::avatar {
@@ -79,6 +80,34 @@ TEST(Avatar, MalformedBodiesAreRefusedWithTheFieldNamed) {
   fitted.restPositions[10].x() = std::nan("");
   EXPECT_FALSE(capturePositions(b, fitted));
   EXPECT_EQ(provenanceName(Provenance::kBlended), std::string("blended"));
+}
+
+TEST(AvatarIo, FitJsonRoundTripsExactlyAndRefusesOtherBodies) {
+  const body::GenericBody& b = body::buildGenericBody();
+  FittedBody fitted = genericFitted(b);
+  fitted.restPositions[5] += Vec3(0.001234567891, -0.5e-9, 0.1);
+  fitted.pose.rotations[jointIndex("l_knee")] = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Vec3::UnitX()));
+  fitted.pose.rootTranslation = Vec3(0.01, 0.02, -0.03);
+  fitted.provenance[7] = Provenance::kScan;
+  fitted.scanDistance[7] = 0.0025f;
+  auto back = fittedFromJson(fittedToJson(fitted), "fit.json", b);
+  ASSERT_TRUE(back) << back.error().toString();
+  EXPECT_EQ(back->restPositions, fitted.restPositions);
+  EXPECT_EQ(back->restJointCentres, fitted.restJointCentres);
+  EXPECT_TRUE(back->pose.rotations[jointIndex("l_knee")].isApprox(fitted.pose.rotations[jointIndex("l_knee")], 0));
+  EXPECT_EQ(back->pose.rootTranslation, fitted.pose.rootTranslation);
+  EXPECT_EQ(back->provenance[7], Provenance::kScan);
+  EXPECT_FLOAT_EQ(back->scanDistance[7], 0.0025f);
+  EXPECT_TRUE(std::isnan(back->scanDistance[8]));
+
+  std::string text = fittedToJson(fitted);
+  const std::string key = "\"generic_body_version\":" + std::to_string(body::kGenericBodyVersion);
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "\"generic_body_version\":999");
+  auto old = fittedFromJson(text, "fit.json", b);
+  ASSERT_FALSE(old);
+  EXPECT_NE(old.error().message().find("station fit"), std::string::npos);
+  EXPECT_FALSE(fittedFromJson("{\"generic_body_version\": 1", "fit.json", b));
 }
 
 }  // namespace
