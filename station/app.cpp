@@ -31,6 +31,10 @@ int runStation(const std::vector<std::string>& args, std::ostream& out, std::ost
   addInfoCommand(app, action);
   addGenericCommand(app, action);
   addSimPreviewCommand(app, action);
+  addRunCommands(app, action);
+  addSessionsCommand(app, action);
+  addDevicesCommand(app, action);
+  addValidateCommand(app, action);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend() - (args.empty() ? 0 : 1));
   try {

@@ -11,13 +11,11 @@
 #include "core/meshio/mesh_io.h"
 #include "core/raycast/ray_caster.h"
 #include "core/render/render.h"
-#include "fitting/animation/bvh.h"
-#include "fitting/animation/default_motion.h"
-#include "fitting/animation/retarget.h"
 #include "fitting/body/generic_body.h"
 #include "fitting/export/export.h"
 #include "station/commands.h"
 #include "station/exit_codes.h"
+#include "station/motion_source.h"
 
 namespace station {
 namespace {
@@ -67,28 +65,7 @@ int runGeneric(const GenericOptions& options, std::ostream& out, std::ostream& e
     out << (dir / name).string() << "\n";
   }
   // The motion: a user BVH retargeted onto the H-Anim skeleton, or the built-in loop.
-  Result<animation::Motion> motion = Error(ErrorCode::kInternal, "no motion");
-  if (options.motion.empty()) {
-    motion = animation::defaultMotion();
-  } else {
-    auto bvh = animation::loadBvh(options.motion);
-    if (!bvh) {
-      err << "station generic: " << bvh.error().toString() << "\n";
-      return exitCodeFor(bvh.error());
-    }
-    animation::RetargetOptions retarget;
-    retarget.fps = options.fps;
-    auto clip = animation::retargetBvh(*bvh, retarget);
-    if (!clip) {
-      err << "station generic: " << options.motion << ": " << clip.error().toString() << "\n";
-      return exitCodeFor(clip.error());
-    }
-    if (!clip->report.unknownJoints.empty()) {
-      log->info("{}: {} joints not mapped to H-Anim (ignored)", options.motion,
-                clip->report.unknownJoints.size());
-    }
-    motion = std::move(clip->motion);
-  }
+  Result<animation::Motion> motion = loadExportMotion(options.motion, options.fps);
   if (!motion) {
     err << "station generic: " << motion.error().toString() << "\n";
     return exitCodeFor(motion.error());

@@ -15,5 +15,9 @@ using CommandAction = std::function<int(std::ostream& out, std::ostream& err)>;
 void addInfoCommand(CLI::App& app, CommandAction& action);
 void addGenericCommand(CLI::App& app, CommandAction& action);
 void addSimPreviewCommand(CLI::App& app, CommandAction& action);
+void addRunCommands(CLI::App& app, CommandAction& action);  // run, resume, fit
+void addSessionsCommand(CLI::App& app, CommandAction& action);
+void addDevicesCommand(CLI::App& app, CommandAction& action);
+void addValidateCommand(CLI::App& app, CommandAction& action);
 
 }  // namespace station

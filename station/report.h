@@ -1,0 +1,25 @@
+#pragma once
+// The session report: report.json (documented schema, docs/report-schema.md) gathered from the stage
+// summaries, and report.html, self-contained (renders and photos inlined, an embedded X_ITE viewer that
+// plays the avatar's motion when X_ITE was bundled at build time).
+
+#include <nlohmann/json.hpp>
+
+#include "core/result.h"
+#include "fitting/export/export.h"
+#include "station/pipeline.h"
+
+namespace station {
+
+inline constexpr const char* kReportSchema = "station-report/1";
+
+// Builds report.json from stages/*.json and the session index, then report.html (when report.html is on).
+Status writeReport(const StageContext& context, const exporter::AvatarExport& avatar, const nlohmann::json& files);
+
+// The report as JSON (what report.json holds), from a session folder's stage summaries.
+Result<nlohmann::json> buildReportJson(const StageContext& context, const nlohmann::json& files);
+
+// Standard base64 of bytes (for data: URLs).
+std::string base64(std::string_view bytes);
+
+}  // namespace station

@@ -1,0 +1,43 @@
+#include "station/scoring.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/raycast/ray_caster.h"
+
+namespace station {
+
+nlohmann::json SurfaceDistances::toJson(double tolerance) const {
+  return {{"points", points},         {"mean_mm", mean * 1000}, {"rms_mm", rms * 1000},
+          {"p95_mm", p95 * 1000},     {"max_mm", max * 1000},   {"tolerance_mm", tolerance * 1000},
+          {"within_tolerance", withinTolerance}};
+}
+
+Result<SurfaceDistances> surfaceDistances(const Mesh& from, const Mesh& to, double tolerance, double maxDistance) {
+  STATION_ASSIGN_OR_RETURN(const RayCaster caster, RayCaster::build(to));
+  std::vector<Eigen::Vector3f> points(from.positions.size());
+  for (std::size_t i = 0; i < points.size(); ++i) points[i] = from.positions[i].cast<float>();
+  std::vector<ClosestPoint> closest(points.size());
+  caster.closestPoints(points, static_cast<float>(maxDistance), closest);
+  std::vector<double> d(points.size());
+  SurfaceDistances s;
+  s.points = points.size();
+  if (points.empty()) return s;
+  double sum = 0, sum2 = 0;
+  std::size_t within = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    d[i] = closest[i].found() ? std::min<double>(closest[i].distance, maxDistance) : maxDistance;
+    sum += d[i];
+    sum2 += d[i] * d[i];
+    within += d[i] <= tolerance;
+  }
+  s.mean = sum / d.size();
+  s.rms = std::sqrt(sum2 / d.size());
+  s.withinTolerance = double(within) / d.size();
+  std::sort(d.begin(), d.end());
+  s.p95 = d[std::min(d.size() - 1, static_cast<std::size_t>(0.95 * d.size()))];
+  s.max = d.back();
+  return s;
+}
+
+}  // namespace station

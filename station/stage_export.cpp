@@ -1,0 +1,142 @@
+// The export stage: the fitted avatar (body/fit.json) in the default pose with its texture and motion as
+// .wrl / .x3d / .glb, the capture-pose PLY with provenance colours, preview renders, and the report.
+#include <system_error>
+
+#include "acquisition/fusion/fusion.h"
+#include "acquisition/store/raw_store.h"
+#include "core/fs.h"
+#include "core/meshio/mesh_io.h"
+#include "fitting/avatar/avatar.h"
+#include "fitting/avatar/avatar_io.h"
+#include "fitting/export/export.h"
+#include "station/motion_source.h"
+#include "station/pipeline.h"
+#include "station/previews.h"
+#include "station/report.h"
+
+namespace station {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// Colours of the provenance debug export: scan green, blended yellow, photo blue, feature magenta.
+std::vector<Rgb8> provenanceColours(const avatar::FittedBody& fitted) {
+  std::vector<Rgb8> out(fitted.provenance.size());
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    switch (fitted.provenance[v]) {
+      case avatar::Provenance::kScan: out[v] = Rgb8(60, 180, 75); break;
+      case avatar::Provenance::kBlended: out[v] = Rgb8(230, 200, 40); break;
+      case avatar::Provenance::kPhoto: out[v] = Rgb8(70, 110, 220); break;
+      case avatar::Provenance::kFeature: out[v] = Rgb8(200, 60, 200); break;
+      case avatar::Provenance::kGeneric: out[v] = Rgb8(160, 160, 160); break;
+    }
+  }
+  return out;
+}
+
+Status writePreviews(const StageContext& context, const body::GenericBody& generic, const avatar::FittedBody& fitted,
+                     const ImageRgb8* texture, json& files) {
+  const Config& config = context.config.config;
+  const int w = static_cast<int>(config.getInt("report.render_width"));
+  const int h = static_cast<int>(config.getInt("report.render_height"));
+  const SessionLayout& l = context.layout;
+  STATION_ASSIGN_OR_RETURN(Mesh captured, avatar::captureMesh(generic, fitted));
+  STATION_ASSIGN_OR_RETURN(const ImageRgb8 avatarStrip, turntableStrip(captured, w, h, texture));
+  STATION_TRY(writePng(l.preview() / "avatar.png", avatarStrip));
+  files["preview_avatar"] = "preview/avatar.png";
+  Mesh heat = captured;
+  heat.uvs.clear();
+  heat.colours = heatColours(fitted.scanDistance, 0.010);
+  STATION_ASSIGN_OR_RETURN(const ImageRgb8 heatStrip, turntableStrip(heat, w, h));
+  STATION_TRY(writePng(l.preview() / "error.png", heatStrip));
+  STATION_TRY(writePng(l.preview() / "error_legend.png", heatLegend(w, 16)));
+  files["preview_error"] = "preview/error.png";
+  Mesh provenance = captured;
+  provenance.uvs.clear();
+  provenance.colours = provenanceColours(fitted);
+  STATION_TRY(writeFileAtomic(l.body() / "avatar_provenance.ply", encodePly(provenance)));
+  STATION_ASSIGN_OR_RETURN(const ImageRgb8 provenanceStrip, turntableStrip(provenance, w, h));
+  STATION_TRY(writePng(l.preview() / "provenance.png", provenanceStrip));
+  files["preview_provenance"] = "preview/provenance.png";
+  if (fs::exists(l.scan())) {
+    STATION_ASSIGN_OR_RETURN(const acquisition::Scan scan, acquisition::readScan(l.scan()));
+    STATION_ASSIGN_OR_RETURN(const ImageRgb8 scanStrip, turntableStrip(scan.mesh, w, h));
+    STATION_TRY(writePng(l.preview() / "scan.png", scanStrip));
+    files["preview_scan"] = "preview/scan.png";
+  }
+  if (fs::exists(l.avatarPhoto())) {
+    STATION_ASSIGN_OR_RETURN(const Mesh photoMesh, readMesh(l.avatarPhoto()));
+    STATION_ASSIGN_OR_RETURN(const ImageRgb8 photoStrip, turntableStrip(photoMesh, w, h));
+    STATION_TRY(writePng(l.preview() / "photo_clone.png", photoStrip));
+    files["preview_photo_clone"] = "preview/photo_clone.png";
+  }
+  // The avatar seen by each body camera, beside its photo.
+  if (auto devices = acquisition::loadRawCapture(l.raw())) {
+    json beside = json::array();
+    for (const acquisition::RawDevice& d : *devices) {
+      if (d.info.kind != DeviceKind::kPhoto || d.failed) continue;
+      const acquisition::RawFrameEntry *plate = nullptr, *shot = nullptr;
+      for (const acquisition::RawFrameEntry& f : d.frames) {
+        if (!f.plate) shot = &f;
+        else if (!plate) plate = &f;
+      }
+      if (!shot || !plate) continue;
+      STATION_ASSIGN_OR_RETURN(const ImageRgb8 photo, acquisition::readRawPhoto(d, *shot));
+      STATION_ASSIGN_OR_RETURN(const ImageRgb8 plateImage, acquisition::readRawPhoto(d, *plate));
+      STATION_ASSIGN_OR_RETURN(const ImageRgb8 pair, besidePhoto(captured, d.calibration.camera, photo, plateImage, texture));
+      const std::string name = "preview/beside_" + d.info.id + ".png";
+      STATION_TRY(writePng(l.dir / name, pair));
+      beside.push_back({{"view", d.info.id}, {"file", name}});
+    }
+    files["beside_photos"] = beside;
+  }
+  return {};
+}
+
+}  // namespace
+
+Result<json> runExportStage(const StageContext& context) {
+  const Config& config = context.config.config;
+  const SessionLayout& l = context.layout;
+  const body::GenericBody& generic = body::buildGenericBody();
+  STATION_ASSIGN_OR_RETURN(const avatar::FittedBody fitted, avatar::readFitted(l.fit(), generic));
+  std::optional<ImageRgb8> texture;
+  if (fs::exists(l.texture())) {
+    STATION_ASSIGN_OR_RETURN(texture, readImage8(l.texture()));
+  }
+
+  std::string motionSpec = config.getString("export.motion");
+  if (motionSpec != "builtin" && fs::path(motionSpec).is_relative())
+    motionSpec = (context.config.baseDir / motionSpec).string();
+  STATION_ASSIGN_OR_RETURN(const animation::Motion motion, loadExportMotion(motionSpec, config.getDouble("export.fps")));
+
+  exporter::AvatarExport avatar;
+  avatar.structure = &generic;
+  avatar.positions = fitted.restPositions;
+  avatar.jointCentres = fitted.restJointCentres;
+  avatar.texture = texture ? &*texture : nullptr;
+  avatar.motion = &motion;
+  avatar.name = config.getString("export.name");
+  avatar.info = {{"session", context.sessionId}, {"generator", "station " STATION_VERSION}};
+  json files = json::object();
+  for (const std::string& format : config.getStringList("export.formats")) {
+    const fs::path path = l.body() / ("avatar." + format);
+    Status written = format == "wrl"   ? exporter::writeWrl(path, avatar)
+                     : format == "x3d" ? exporter::writeX3d(path, avatar)
+                     : format == "glb" ? exporter::writeGlb(path, avatar)
+                                       : Status(Error(ErrorCode::kInvalidArgument,
+                                                      "export.formats: unknown format '" + format +
+                                                          "' (allowed: wrl, x3d, glb)"));
+    STATION_TRY(written);
+    files[format] = "body/avatar." + format;
+  }
+  context.progress.event({"progress", "export", "", 1, 3, "rendering previews"});
+  STATION_TRY(writePreviews(context, generic, fitted, texture ? &*texture : nullptr, files));
+  context.progress.event({"progress", "export", "", 2, 3, "writing the report"});
+  STATION_TRY(writeReport(context, avatar, files));
+  return json{{"files", files}, {"message", "avatar and report written"}};
+}
+
+}  // namespace station

@@ -1,0 +1,191 @@
+// The fit stage: photo-cloning from the stored photos (an operator's edited features.json wins), then
+// refinement onto scan.ply when there is one and fitting.refine.enabled, post-processing and measurements.
+// Writes body/fit.json, body/features.json, body/avatar.png, body/avatar_photo.ply, body/avatar_capture.ply.
+#include <array>
+#include <optional>
+#include <system_error>
+
+#include "acquisition/fusion/fusion.h"
+#include "acquisition/store/raw_store.h"
+#include "core/fs.h"
+#include "core/meshio/mesh_io.h"
+#include "fitting/avatar/avatar.h"
+#include "fitting/avatar/avatar_io.h"
+#include "fitting/body/generic_body.h"
+#include "fitting/hanim/hanim.h"
+#include "fitting/measure/measure.h"
+#include "fitting/photo/photo_clone.h"
+#include "fitting/post/post.h"
+#include "fitting/refine/refine.h"
+#include "station/pipeline.h"
+#include "station/scoring.h"
+
+namespace station {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// The photo and the empty-booth plate of every working camera.
+Result<std::vector<photo::PhotoView>> photoViews(const StageContext& context) {
+  STATION_ASSIGN_OR_RETURN(const std::vector<acquisition::RawDevice> devices,
+                           acquisition::loadRawCapture(context.layout.raw()));
+  std::vector<photo::PhotoView> views;
+  for (const acquisition::RawDevice& d : devices) {
+    if (d.info.kind != DeviceKind::kPhoto || d.failed) continue;
+    const acquisition::RawFrameEntry* plate = nullptr;
+    const acquisition::RawFrameEntry* shot = nullptr;
+    for (const acquisition::RawFrameEntry& f : d.frames) {
+      if (!f.plate) shot = &f;  // the last photo
+      else if (!plate) plate = &f;  // the first plate
+    }
+    if (!shot) continue;
+    if (!plate) {
+      return Error(ErrorCode::kInvalidArgument,
+                   "camera " + d.info.id + " has no empty-booth plate: photo-cloning needs one "
+                   "(set capture.plate_frames to 1 or more and capture again)");
+    }
+    photo::PhotoView v;
+    v.name = d.info.id;
+    STATION_ASSIGN_OR_RETURN(v.image, acquisition::readRawPhoto(d, *shot));
+    STATION_ASSIGN_OR_RETURN(v.plate, acquisition::readRawPhoto(d, *plate));
+    v.camera = d.calibration.camera;
+    STATION_TRY(writePng(context.layout.photos() / (d.info.id + ".png"), v.image));
+    views.push_back(std::move(v));
+  }
+  if (views.empty()) {
+    return Error(ErrorCode::kInvalidArgument,
+                 "no working camera: photo-cloning needs at least a front and a side photo (see the capture "
+                 "stage's warnings in the report)");
+  }
+  return views;
+}
+
+// Points the operator placed in body/features.json (only those; automatic points are found again).
+Result<std::optional<photo::Features>> operatorFeatures(const StageContext& context) {
+  if (!fs::exists(context.layout.features())) return std::optional<photo::Features>();
+  STATION_ASSIGN_OR_RETURN(const std::string text, readFile(context.layout.features()));
+  STATION_ASSIGN_OR_RETURN(photo::Features all, photo::featuresFromJson(text, context.layout.features().string()));
+  photo::Features edited;
+  std::size_t count = 0;
+  for (const photo::ViewFeatures& v : all.views) {
+    for (const photo::FeaturePoint& p : v.points) {
+      if (p.source != photo::FeatureSource::kOperator) continue;
+      edited.view(v.view).set(p);
+      ++count;
+    }
+  }
+  if (count == 0) return std::optional<photo::Features>();
+  context.note("fit", "using " + std::to_string(count) + " feature point(s) placed by the operator");
+  return std::optional<photo::Features>(std::move(edited));
+}
+
+json parse(const std::string& text) { return json::parse(text); }
+
+// Avatar against the truth (simulated sessions): surface distances both ways and joint centres.
+Result<json> truthScore(const StageContext& context, const Mesh& avatar, const avatar::FittedBody& fitted) {
+  const fs::path reference = context.layout.truth() / "reference.ply";
+  if (!fs::exists(reference)) return json();
+  STATION_ASSIGN_OR_RETURN(const Mesh truth, readMesh(reference));
+  STATION_ASSIGN_OR_RETURN(const SurfaceDistances toTruth, surfaceDistances(avatar, truth, 0.002));
+  STATION_ASSIGN_OR_RETURN(const SurfaceDistances fromTruth, surfaceDistances(truth, avatar, 0.008));
+  json out{{"avatar_to_truth", toTruth.toJson(0.002)}, {"truth_to_avatar", fromTruth.toJson(0.008)}};
+  const fs::path joints = context.layout.truth() / "joints.json";
+  if (fs::exists(joints)) {
+    STATION_ASSIGN_OR_RETURN(const std::string text, readFile(joints));
+    STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> centres, avatar::captureJointCentres(fitted));
+    const json truthJoints = parse(text).at("joints");
+    double sum = 0;
+    std::size_t n = 0;
+    json perJoint = json::object();
+    const auto& defs = hanim::joints();
+    for (std::size_t j = 0; j < defs.size(); ++j) {
+      const std::string name(defs[j].name);
+      if (!truthJoints.contains(name)) continue;
+      const json& p = truthJoints[name];
+      const double e = (centres[j] - Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>())).norm();
+      perJoint[name] = e * 1000;
+      sum += e;
+      ++n;
+    }
+    out["joints"] = {{"compared", n}, {"mean_mm", n ? 1000 * sum / n : 0.0}, {"per_joint_mm", perJoint}};
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<json> runFitStage(const StageContext& context) {
+  const Config& config = context.config.config;
+  const body::GenericBody& generic = body::buildGenericBody();
+  json summary;
+
+  // 1. Photo-cloning.
+  STATION_ASSIGN_OR_RETURN(const std::vector<photo::PhotoView> views, photoViews(context));
+  STATION_ASSIGN_OR_RETURN(const photo::PhotoOptions photoOptions, photo::photoOptionsFromConfig(config));
+  STATION_ASSIGN_OR_RETURN(const std::optional<photo::Features> edited, operatorFeatures(context));
+  context.progress.event({"progress", "fit", "", 0, 4, "photo-cloning from " + std::to_string(views.size()) + " photos"});
+  STATION_ASSIGN_OR_RETURN(photo::PhotoCloneResult clone,
+                           photo::photoClone(generic, views, photoOptions, edited ? &*edited : nullptr));
+  for (const std::string& w : clone.warnings) context.warn("fit", w);
+  STATION_TRY(writeFileAtomic(context.layout.features(), photo::featuresToJson(clone.features)));
+  if (!clone.texture.empty()) STATION_TRY(writePng(context.layout.texture(), clone.texture));
+  {
+    STATION_ASSIGN_OR_RETURN(const Mesh photoMesh, avatar::captureMesh(generic, clone.body));
+    STATION_TRY(writeFileAtomic(context.layout.avatarPhoto(), encodePly(photoMesh)));
+  }
+  json silhouettes = json::array();
+  for (const photo::ViewSilhouette& s : clone.silhouettes)
+    silhouettes.push_back({{"view", s.view}, {"confidence", s.confidence}, {"area_fraction", s.areaFraction}});
+  summary["photo"] = {{"views", views.size()},
+                      {"silhouettes", silhouettes},
+                      {"operator_points", edited.has_value()},
+                      {"ms", clone.timings.total},
+                      {"warnings", clone.warnings}};
+  avatar::FittedBody fitted = std::move(clone.body);
+
+  // 2. Refinement onto the scan, 3. post-processing.
+  STATION_ASSIGN_OR_RETURN(const refine::RefineOptions refineOptions, refine::refineOptionsFromConfig(config));
+  std::optional<acquisition::Scan> scan;
+  if (refineOptions.enabled && fs::exists(context.layout.scan())) {
+    STATION_ASSIGN_OR_RETURN(scan, acquisition::readScan(context.layout.scan()));
+    context.progress.event({"progress", "fit", "", 1, 4, "refining onto the scan"});
+    STATION_ASSIGN_OR_RETURN(const refine::RefineReport refined,
+                             refine::refineToScan(generic, scan->mesh, scan->confidence, refineOptions, fitted));
+    for (const std::string& w : refined.warnings) context.warn("fit", w);
+    summary["refine"] = parse(refine::refineReportJson(refined));
+  } else {
+    summary["refine"] = {{"skipped", refineOptions.enabled ? "no scan (photo-only session)"
+                                                           : "fitting.refine.enabled is false"}};
+  }
+  context.progress.event({"progress", "fit", "", 2, 4, "post-processing"});
+  STATION_ASSIGN_OR_RETURN(const post::PostReport postReport,
+                           post::postProcess(generic, scan ? &scan->mesh : nullptr, fitted));
+  summary["post"] = parse(post::postReportJson(postReport));
+
+  // 4. Measurements.
+  context.progress.event({"progress", "fit", "", 3, 4, "measuring"});
+  STATION_ASSIGN_OR_RETURN(const std::vector<measure::Measurement> measurements,
+                           measure::measureAvatar(generic, fitted));
+  summary["measurements"] = parse(measure::measurementsJson(measurements));
+
+  STATION_TRY(avatar::writeFitted(context.layout.fit(), fitted));
+  STATION_ASSIGN_OR_RETURN(const Mesh captured, avatar::captureMesh(generic, fitted));
+  STATION_TRY(writeFileAtomic(context.layout.avatarCapture(), encodePly(captured)));
+
+  // Provenance shares.
+  std::array<std::size_t, 5> counts{};
+  for (avatar::Provenance p : fitted.provenance) ++counts[static_cast<std::size_t>(p)];
+  json shares = json::object();
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    shares[avatar::provenanceName(static_cast<avatar::Provenance>(k))] =
+        fitted.provenance.empty() ? 0.0 : double(counts[k]) / fitted.provenance.size();
+  summary["provenance"] = shares;
+  STATION_ASSIGN_OR_RETURN(const json truth, truthScore(context, captured, fitted));
+  if (!truth.is_null()) summary["truth"] = truth;
+  summary["message"] = std::string("avatar fitted") + (scan ? " to the scan" : " from the photos only");
+  return summary;
+}
+
+}  // namespace station

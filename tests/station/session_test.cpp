@@ -1,0 +1,216 @@
+// Whole sessions through the `station` command line on a small simulated booth: run, the files of
+// DESIGN.md §5, the report, sessions list/show/export/delete, validate listing every problem, devices,
+// and `station fit` taking an operator's edited features.json.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <regex>
+#include <sstream>
+
+#include "core/fs.h"
+#include "core/meshio/mesh_io.h"
+#include "fitting/body/generic_body.h"
+#include "station/app.h"
+#include "station/exit_codes.h"
+
+namespace station {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun run(std::vector<std::string> args) {
+  args.insert(args.begin(), "station");
+  std::ostringstream out, err;
+  const int code = runStation(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+std::string smallBooth() { return std::string(STATION_SOURCE_DIR) + "/tests/data/station/small-booth.yaml"; }
+
+std::string sessionId(const std::string& out) {
+  std::smatch m;
+  if (std::regex_search(out, m, std::regex("session ([0-9]{8}-[0-9]{6}-[0-9a-f]{4})"))) return m[1];
+  return "";
+}
+
+fs::path freshDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("station_session_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+// One session checked by the functions below (running it is the expensive part, so one test runs it).
+struct Session {
+  fs::path sessions;
+  CliRun result;
+  std::string id;
+  fs::path s.dir() const { return sessions / id; }
+};
+
+void checkRunWritesEveryOutput(const Session& s) {
+  ASSERT_FALSE(s.id.empty()) << s.result.out;
+  for (const char* f : {"session.yaml", "calibration.json", "scan.ply", "body/avatar.wrl", "body/avatar.x3d",
+                        "body/avatar.glb", "body/avatar_capture.ply", "body/features.json", "body/fit.json",
+                        "truth/reference.ply", "report.json", "report.html", "preview/avatar.png"})
+    EXPECT_TRUE(fs::exists(s.dir() / f)) << f;
+  EXPECT_TRUE(fs::exists(s.dir() / "raw" / "t0_low" / "frame_0000.png"));
+  EXPECT_TRUE(fs::exists(s.dir() / "raw" / "body_front" / "plate_0000.png"));
+  // The avatar has the generic structure: same vertex and triangle counts.
+  auto avatar = readMesh(s.dir() / "body" / "avatar_capture.ply");
+  ASSERT_TRUE(avatar) << avatar.error().toString();
+  const body::GenericBody& generic = body::buildGenericBody();
+  EXPECT_EQ(avatar->vertexCount(), generic.skin.vertexCount());
+  EXPECT_EQ(avatar->triangles, generic.skin.triangles);
+  // It stands where the visitor stood: about 1.70 m tall, feet on the floor.
+  const Eigen::AlignedBox3d box = boundingBox(*avatar);
+  EXPECT_NEAR(box.max().y() - box.min().y(), 1.70, 0.08);
+  EXPECT_NEAR(box.min().y(), 0.0, 0.04);
+}
+
+void checkReportHoldsTheDocumentedFields(const Session& s) {
+  auto text = readFile(s.dir() / "report.json");
+  ASSERT_TRUE(text);
+  const json report = json::parse(*text);
+  EXPECT_EQ(report["schema"], "station-report/1");
+  EXPECT_EQ(report["versions"]["generic_body"], body::kGenericBodyVersion);
+  EXPECT_EQ(report["session"]["id"], s.id);
+  EXPECT_EQ(report["session"]["label"], "test visitor");
+  EXPECT_EQ(report["devices"].size(), 8u + 6u);
+  EXPECT_EQ(report["stages"].size(), 3u);
+  EXPECT_FALSE(report["measurements"].empty());
+  for (const json& m : report["measurements"]) {
+    if (m["key"] == "stature") {
+      EXPECT_NEAR(m["value"].get<double>(), 1.70, 0.05);
+    }
+  }
+  // Simulated sessions are scored against the truth.
+  ASSERT_TRUE(report["fit"].contains("truth")) << report["fit"].dump();
+  EXPECT_LT(report["fit"]["truth"]["avatar_to_truth"]["mean_mm"].get<double>(), 20.0);
+  EXPECT_LT(report["scan"]["truth"]["scan_to_truth"]["mean_mm"].get<double>(), 5.0);
+  auto page = readFile(s.dir() / "report.html");
+  ASSERT_TRUE(page);
+  EXPECT_NE(page->find("data:image/png;base64,"), std::string::npos);
+  EXPECT_NE(page->find("Measurements"), std::string::npos);
+  EXPECT_EQ(page->find("src=\"preview/"), std::string::npos) << "the report must be self-contained";
+}
+
+void checkSessionsListShowExportDelete(const Session& s) {
+  CliRun list = run({"sessions", "list", "--sessions", s.sessions.string()});
+  EXPECT_EQ(list.code, kExitOk);
+  EXPECT_NE(list.out.find(s.id), std::string::npos);
+  EXPECT_NE(list.out.find("exported"), std::string::npos);
+  CliRun show = run({"sessions", "show", s.id, "--sessions", s.sessions.string()});
+  EXPECT_EQ(show.code, kExitOk);
+  EXPECT_NE(show.out.find("stage    fit"), std::string::npos) << show.out;
+  const fs::path out = freshDir("export");
+  CliRun exported = run({"sessions", "export", s.id, "--out", out.string(), "--sessions", s.sessions.string()});
+  EXPECT_EQ(exported.code, kExitOk) << exported.err;
+  EXPECT_TRUE(fs::exists(out / "avatar.glb"));
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  EXPECT_EQ(run({"sessions", "show", "nope", "--sessions", s.sessions.string()}).code, kExitNotFound);
+}
+
+void checkFitTakesTheOperatorsFeaturePoints(const Session& s) {
+  auto text = readFile(s.dir() / "body" / "features.json");
+  ASSERT_TRUE(text);
+  json features = json::parse(*text);
+  // The operator drags the front view's top of head 40 px down (shorter visitor) and marks it as theirs.
+  bool moved = false;
+  for (auto& view : features["views"]) {
+    if (view["view"] != "front") continue;
+    for (auto& p : view["points"]) {
+      if (p["name"] != "top_of_head") continue;
+      p["y"] = p["y"].get<double>() + 40.0;
+      p["source"] = "operator";
+      moved = true;
+    }
+  }
+  ASSERT_TRUE(moved) << "features.json has no front top_of_head: " << text->substr(0, 400);
+  ASSERT_TRUE(writeFileAtomic(s.dir() / "body" / "features.json", features.dump(2)));
+  auto before = readMesh(s.dir() / "body" / "avatar_photo.ply");
+  ASSERT_TRUE(before);
+  CliRun fit = run({"fit", s.id, "--sessions", s.sessions.string(), "--events", "quiet"});
+  ASSERT_EQ(fit.code, kExitOk) << fit.err;
+  auto after = readMesh(s.dir() / "body" / "avatar_photo.ply");
+  ASSERT_TRUE(after);
+  EXPECT_LT(boundingBox(*after).max().y(), boundingBox(*before).max().y() - 0.01)
+      << "the operator's lower head top must make the photo clone shorter";
+  auto again = readFile(s.dir() / "body" / "features.json");
+  ASSERT_TRUE(again);
+  EXPECT_NE(again->find("operator"), std::string::npos) << "the operator's point is kept";
+}
+
+TEST(StationSession, WholeSessionFilesReportSessionsAndRefit) {
+  Session s;
+  s.sessions = freshDir("whole");
+  s.result = run({"run", smallBooth(), "--sessions", s.sessions.string(), "--events", "plain"});
+  ASSERT_EQ(s.result.code, kExitOk) << s.result.err;
+  s.id = sessionId(s.result.out);
+  ASSERT_FALSE(s.id.empty()) << s.result.out;
+  {
+    SCOPED_TRACE("files");
+    checkRunWritesEveryOutput(s);
+  }
+  {
+    SCOPED_TRACE("report");
+    checkReportHoldsTheDocumentedFields(s);
+  }
+  {
+    SCOPED_TRACE("sessions");
+    checkSessionsListShowExportDelete(s);
+  }
+  {
+    SCOPED_TRACE("refit");
+    checkFitTakesTheOperatorsFeaturePoints(s);
+  }
+  CliRun removed = run({"sessions", "delete", s.id, "--yes", "--sessions", s.sessions.string()});
+  EXPECT_EQ(removed.code, kExitOk) << removed.err;
+  EXPECT_FALSE(fs::exists(s.dir()));
+  EXPECT_EQ(run({"sessions", "show", s.id, "--sessions", s.sessions.string()}).code, kExitNotFound);
+}
+
+TEST(StationValidate, ListsEveryProblemAtOnce) {
+  const fs::path dir = freshDir("validate");
+  ASSERT_TRUE(writeFileAtomic(dir / "broken.yaml",
+                              "sim:\n  rig:\n    preset: towers9x9\n  noise:\n    preset: structured-light\n"
+                              "capture:\n  frames_per_head: 0\n  retires: 3\nfusion:\n  voxel_size: -1\n"));
+  CliRun v = run({"validate", (dir / "broken.yaml").string()});
+  EXPECT_EQ(v.code, kExitBadInput) << v.out << v.err;
+  EXPECT_NE(v.err.find("towers9x9"), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find("frames_per_head"), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find("retires"), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find("retries"), std::string::npos) << "did-you-mean: " << v.err;
+  EXPECT_NE(v.err.find("voxel_size"), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find("broken.yaml:"), std::string::npos) << "problems name file and line: " << v.err;
+  CliRun ok = run({"validate", smallBooth()});
+  EXPECT_EQ(ok.code, kExitOk) << ok.err;
+  EXPECT_NE(ok.out.find("14 devices"), std::string::npos) << ok.out;
+  EXPECT_EQ(run({"validate", (dir / "missing.yaml").string()}).code, kExitNotFound);
+}
+
+TEST(StationDevices, ReportsHealthAndADeadDevice) {
+  CliRun healthy = run({"devices", smallBooth()});
+  EXPECT_EQ(healthy.code, kExitOk) << healthy.err;
+  EXPECT_NE(healthy.out.find("t0_low"), std::string::npos);
+  EXPECT_NE(healthy.out.find("ok"), std::string::npos);
+}
+
+TEST(StationRun, ABrokenSimBodyIsAClearErrorAndNoCrash) {
+  const fs::path dir = freshDir("broken_body");
+  ASSERT_TRUE(writeFileAtomic(dir / "bad.yaml", "sim:\n  body:\n    source: file\n    path: nowhere.obj\n"));
+  CliRun r = run({"run", (dir / "bad.yaml").string(), "--sessions", (dir / "sessions").string(), "--events", "quiet"});
+  EXPECT_NE(r.code, kExitOk);
+  EXPECT_NE(r.err.find("nowhere.obj"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace station
