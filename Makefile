@@ -9,7 +9,7 @@ FUZZ_SECONDS ?= 60
 CMAKE_COMMON := -G Ninja
 PACKAGES_FILE := .ci/debian-packages.txt
 
-.PHONY: demo test deps build release fuzz bench format format-check clean
+.PHONY: demo test deps build release fuzz bench bench-session format format-check clean
 
 ## demo: build the release binaries and run the most complete thing that works today.
 demo: release
@@ -47,6 +47,11 @@ fuzz: deps
 bench: release
 	$(BUILD)/release/tests/bench/station_bench --benchmark_out=$(BUILD)/bench.json --benchmark_out_format=json \
 	    --benchmark_counters_tabular=true
+
+## bench-session: whole simulated sessions stage by stage (tools/bench_session.py), $(BUILD)/session_bench.json.
+bench-session: release
+	tools/bench_session.py --station $(BUILD)/release/station/station --config config/demo.yaml --runs 3 \
+	    --out $(BUILD)/session_bench.json
 
 ## format: apply .clang-format to every C++ file; format-check: fail if any file is not formatted.
 format:

@@ -35,6 +35,7 @@ int runStation(const std::vector<std::string>& args, std::ostream& out, std::ost
   addSessionsCommand(app, action);
   addDevicesCommand(app, action);
   addValidateCommand(app, action);
+  addConfigKeysCommand(app, action);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend() - (args.empty() ? 0 : 1));
   try {

@@ -1,4 +1,5 @@
 // `station validate CONFIG`: every problem of a config at once, without touching any device.
+#include <algorithm>
 #include <ostream>
 
 #include "sim/sim_config.h"
@@ -27,18 +28,22 @@ int runValidate(const ValidateOptions& o, std::ostream& out, std::ostream& err) 
     err << "station validate: " << o.config << ": " << drivers.error().toString() << "\n";
     return exitCodeFor(drivers.error());
   }
+  std::vector<std::string> problems;
   for (std::size_t i = 0; i < config->config.size("capture.devices"); ++i) {
     const Config block = config->config.item("capture.devices", i);
     const std::string driver = block.getString("driver");
     const auto& names = block.getString("kind") == "range" ? (*drivers)->registry.rangeDrivers()
                                                            : (*drivers)->registry.photoDrivers();
-    if (std::find(names.begin(), names.end(), driver) == names.end()) {
-      err << "station validate: " << o.config << ": capture.devices[" << i << "].driver: no "
-          << block.getString("kind") << " driver '" << driver << "' in this build (have:";
-      for (const std::string& n : names) err << " " << n;
-      err << ")\n";
-      return kExitBadInput;
-    }
+    if (std::find(names.begin(), names.end(), driver) != names.end()) continue;
+    std::string p = "capture.devices[" + std::to_string(i) + "].driver: no " + block.getString("kind") +
+                    " driver '" + driver + "' in this build (have:";
+    for (const std::string& n : names) p += " " + n;
+    problems.push_back(p + ")");
+  }
+  if (!problems.empty()) {
+    err << "station validate: " << o.config << ": " << problems.size() << " problem(s):\n";
+    for (const std::string& p : problems) err << "  " << p << "\n";
+    return kExitBadInput;
   }
   out << o.config << ": valid (" << config->config.size("capture.devices") << " devices)\n";
   for (const std::string& n : config->notes) out << "  " << n << "\n";
@@ -47,6 +52,17 @@ int runValidate(const ValidateOptions& o, std::ostream& out, std::ostream& err) 
 }
 
 }  // namespace
+
+void addConfigKeysCommand(CLI::App& app, CommandAction& action) {
+  auto* cmd = app.add_subcommand("config-keys", "print every config key (type, default, range, unit, meaning) as "
+                                                "a Markdown table (config/README.md holds it)");
+  cmd->callback([&action] {
+    action = [](std::ostream& out, std::ostream&) {
+      out << stationSchema().markdown();
+      return kExitOk;
+    };
+  });
+}
 
 void addValidateCommand(CLI::App& app, CommandAction& action) {
   auto o = std::make_shared<ValidateOptions>();

@@ -19,5 +19,6 @@ void addRunCommands(CLI::App& app, CommandAction& action);  // run, resume, fit
 void addSessionsCommand(CLI::App& app, CommandAction& action);
 void addDevicesCommand(CLI::App& app, CommandAction& action);
 void addValidateCommand(CLI::App& app, CommandAction& action);
+void addConfigKeysCommand(CLI::App& app, CommandAction& action);
 
 }  // namespace station

@@ -5,6 +5,7 @@
 
 #include "acquisition/capture/capture.h"
 #include "core/fs.h"
+#include "drivers/record/recording_source.h"
 #include "sim/truth.h"
 #include "station/devices.h"
 #include "station/pipeline.h"
@@ -23,6 +24,20 @@ Result<json> runCaptureStage(const StageContext& context) {
                  "config/README.md)");
   }
   STATION_ASSIGN_OR_RETURN(DeviceSources sources, drivers->registry.makeAll(config));
+  if (config.getBool("capture.record")) {
+    // Every stream also goes to recordings/<id>.rec, which the replay driver plays back later.
+    const fs::path dir = context.layout.dir / "recordings";
+    for (auto& s : sources.ranges) {
+      const std::string id = s->info().id;
+      STATION_ASSIGN_OR_RETURN(auto recorded, RecordingSource<RangeSource>::create(std::move(s), dir / (id + ".rec")));
+      s = std::move(recorded);
+    }
+    for (auto& s : sources.photos) {
+      const std::string id = s->info().id;
+      STATION_ASSIGN_OR_RETURN(auto recorded, RecordingSource<PhotoSource>::create(std::move(s), dir / (id + ".rec")));
+      s = std::move(recorded);
+    }
+  }
   const acquisition::CapturePlan plan = acquisition::capturePlanFromConfig(config);
 
   // Devices stored completely by an earlier, interrupted run are kept as they are.

@@ -1,5 +1,6 @@
 // The export stage: the fitted avatar (body/fit.json) in the default pose with its texture and motion as
 // .wrl / .x3d / .glb, the capture-pose PLY with provenance colours, preview renders, and the report.
+#include <chrono>
 #include <system_error>
 
 #include "acquisition/fusion/fusion.h"
@@ -121,6 +122,9 @@ Result<json> runExportStage(const StageContext& context) {
   avatar.name = config.getString("export.name");
   avatar.info = {{"session", context.sessionId}, {"generator", "station " STATION_VERSION}};
   json files = json::object();
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](Clock::time_point since) { return std::chrono::duration<double, std::milli>(Clock::now() - since).count(); };
+  const auto exportStart = Clock::now();
   for (const std::string& format : config.getStringList("export.formats")) {
     const fs::path path = l.body() / ("avatar." + format);
     Status written = format == "wrl"   ? exporter::writeWrl(path, avatar)
@@ -132,11 +136,19 @@ Result<json> runExportStage(const StageContext& context) {
     STATION_TRY(written);
     files[format] = "body/avatar." + format;
   }
+  const double exportMs = ms(exportStart);
   context.progress.event({"progress", "export", "", 1, 3, "rendering previews"});
+  const auto previewStart = Clock::now();
   STATION_TRY(writePreviews(context, generic, fitted, texture ? &*texture : nullptr, files));
+  const double previewMs = ms(previewStart);
   context.progress.event({"progress", "export", "", 2, 3, "writing the report"});
+  const auto reportStart = Clock::now();
   STATION_TRY(writeReport(context, avatar, files));
-  return json{{"files", files}, {"message", "avatar and report written"}};
+  return json{{"files", files},
+              {"export_ms", exportMs},
+              {"previews_ms", previewMs},
+              {"report_ms", ms(reportStart)},
+              {"message", "avatar and report written"}};
 }
 
 }  // namespace station

@@ -3,6 +3,7 @@
 #include "acquisition/capture/capture.h"
 #include "core/fs.h"
 #include "drivers/api/registry.h"
+#include "drivers/record/replay_source.h"
 #include "sim/rig.h"
 #include "sim/sim_config.h"
 #include "sim/sources.h"
@@ -19,6 +20,8 @@ ConfigSchema sessionSchema() {
   s.addString("session.label", "", "visitor label stored with the session (shown in lists and the report)");
   s.addString("session.sessions_dir", "sessions",
               "folder of the sessions and their index (relative to the working directory); --sessions wins");
+  s.addBool("capture.record", false,
+            "also record every device's stream to recordings/<id>.rec (play it back with the replay driver)");
   s.addBool("session.truth", true, "simulated booths: write the ground truth (truth/) and score the fit");
   return s;
 }
@@ -26,6 +29,7 @@ ConfigSchema sessionSchema() {
 ConfigSchema buildSchema() {
   ConfigSchema s = driverSchema();
   s.merge(sim::simDriverSchema());
+  s.merge(replaySchema());
   s.merge(acquisition::capturePlanSchema());
   s.merge(sim::simConfigSchema());
   s.merge(sessionSchema());

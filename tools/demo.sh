@@ -1,31 +1,18 @@
 #!/usr/bin/env bash
-# `make demo` until the whole capture-to-avatar pipeline exists: it runs the most complete things that work
-# today, end to end, and says so: the simulated booth capturing the built-in visitor, and the generic
-# structured H-Anim body exported as animated .wrl / .x3d / .glb.
+# `make demo`: one whole session on the embedded demo config (config/demo.yaml: a simulated booth with the
+# built-in visitor, no data files needed): capture, fusion, photo-cloning, refinement, post-processing,
+# export and report. Prints where the avatar, the report and the viewer page are.
 set -euo pipefail
 build=$1
 root=$(cd "$(dirname "$0")/.." && pwd)
 station="$build/station/station"
 out=${DEMO_OUT:-$root/out/demo}
-data=${STATION_DATA_DIR:-$root/../shared/data}
-echo "station demo: capture, fusion and fitting are not built yet; this demo shows what works today."
-"$station" version
 rm -rf "$out"
 mkdir -p "$out"
-echo
-echo "1. The simulated booth captures the built-in visitor (config/sim-preview.yaml):"
-"$station" --log-level warn sim-preview --config "$root/config/sim-preview.yaml" --out "$out/sim-preview"
-echo "   depth frames (false colour), photos and ground truth: $out/sim-preview/"
-echo
-echo "2. The generic structured H-Anim body, animated with the built-in walk, in every export format:"
-"$station" --log-level warn generic --out "$out/generic" --previews
-echo
-body="$data/bodies/makehuman/base_body_only.obj"
-if [[ -f $body ]]; then
-  echo "3. A third-party body file, as 'station info' sees it:"
-  "$station" info "$body"
-else
-  echo "(reference data not found at $data; set STATION_DATA_DIR to see 'station info' on a MakeHuman body)"
-fi
-echo
-echo "Open $out/generic/generic_body_v1.x3d or .glb in any H-Anim/glTF viewer to watch it walk."
+"$station" version
+start=$(date +%s.%N)
+"$station" --log-level warn run --sessions "$out/sessions" --events plain | tee "$out/run.txt"
+end=$(date +%s.%N)
+id=$(sed -n 's/^session \([0-9a-f-]*\):.*/\1/p' "$out/run.txt" | head -1)
+echo "demo session $id finished in $(awk "BEGIN{printf \"%.1f\", $end - $start}") s"
+echo "Open $out/sessions/$id/report.html in a browser (self-contained: renders, measurements, 3D viewer)."

@@ -15,6 +15,7 @@
 #include "fitting/body/generic_body.h"
 #include "station/app.h"
 #include "station/exit_codes.h"
+#include "station/station_config.h"
 
 namespace station {
 namespace {
@@ -210,6 +211,35 @@ TEST(StationRun, ABrokenSimBodyIsAClearErrorAndNoCrash) {
   CliRun r = run({"run", (dir / "bad.yaml").string(), "--sessions", (dir / "sessions").string(), "--events", "quiet"});
   EXPECT_NE(r.code, kExitOk);
   EXPECT_NE(r.err.find("nowhere.obj"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace station
+
+namespace station {
+namespace {
+
+// config/README.md documents every key of the schema (regenerate it with tools/gen-config-readme.sh).
+TEST(ConfigReadme, DocumentsEveryKey) {
+  auto readme = readFile(std::string(STATION_SOURCE_DIR) + "/config/README.md");
+  ASSERT_TRUE(readme) << "config/README.md is missing: run tools/gen-config-readme.sh";
+  std::vector<std::string> missing;
+  for (const ConfigKey& key : stationSchema().keys())
+    if (readme->find("`" + key.path + "`") == std::string::npos) missing.push_back(key.path);
+  EXPECT_TRUE(missing.empty()) << missing.size() << " keys not in config/README.md (run tools/gen-config-readme.sh), first: "
+                               << (missing.empty() ? "" : missing.front());
+}
+
+// Every example config is valid, except the lab template whose hardware drivers are not in this build.
+TEST(ConfigExamples, AreValidOrSayWhichDriverIsMissing) {
+  for (const char* name : {"demo.yaml", "sim-booth.yaml", "scan-import.yaml", "replay.yaml", "sim-preview.yaml"}) {
+    auto c = loadStationConfig(std::string(STATION_SOURCE_DIR) + "/config/" + name);
+    EXPECT_TRUE(c) << name << ": " << c.error().toString();
+  }
+  CliRun lab = run({"validate", std::string(STATION_SOURCE_DIR) + "/config/lab-v4l2.yaml"});
+  EXPECT_EQ(lab.code, kExitBadInput);
+  EXPECT_NE(lab.err.find("v4l2"), std::string::npos) << lab.err;
+  EXPECT_NE(lab.err.find("usb"), std::string::npos) << "every missing driver at once: " << lab.err;
 }
 
 }  // namespace
