@@ -15,3 +15,13 @@ station_test(NAME station_kill_test LABEL station
 target_compile_definitions(station_kill_test PRIVATE STATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STATION_BINARY="$<TARGET_FILE:station>")
 add_dependencies(station_kill_test station)
+
+# The report as a user sees it: a session on the small booth, then report.html in headless Chromium (every
+# picture decodes, the embedded X_ITE viewer plays the avatar, nothing fetched from the network).
+set(_report_sessions ${CMAKE_CURRENT_BINARY_DIR}/report_sessions)
+add_test(NAME station_report_session
+  COMMAND bash -c "rm -rf '${_report_sessions}' && '$<TARGET_FILE:station>' run '${PROJECT_SOURCE_DIR}/tests/data/station/small-booth.yaml' --sessions '${_report_sessions}' --events plain")
+set_tests_properties(station_report_session PROPERTIES LABELS station FIXTURES_SETUP station_report TIMEOUT 600)
+_station_viewer_test(station_report_chromium station_report TRUE
+  --skip-if-missing ${PROJECT_SOURCE_DIR}/tests/viewers/node_modules/puppeteer-core --
+  node ${PROJECT_SOURCE_DIR}/tests/viewers/report_check.mjs ${_report_sessions} --shot ${CMAKE_CURRENT_BINARY_DIR}/report_page.png)
