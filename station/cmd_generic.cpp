@@ -16,6 +16,7 @@
 #include "station/commands.h"
 #include "station/exit_codes.h"
 #include "station/motion_source.h"
+#include "station/viewer.h"
 
 namespace station {
 namespace {
@@ -26,6 +27,7 @@ struct GenericOptions {
   double fps = 30;     // frame rate of the exported motion
   bool previews = false;
   bool check = true;
+  bool viewer = false;
 };
 
 // PLY with the version as a header comment (a comment line right after "format" keeps the file valid).
@@ -87,6 +89,19 @@ int runGeneric(const GenericOptions& options, std::ostream& out, std::ostream& e
     }
     out << (dir / name).string() << "\n";
   }
+  if (options.viewer) {
+    auto fragment = embeddedViewer(avatar, {});
+    if (!fragment) {
+      err << "station generic: " << fragment.error().toString() << "\n";
+      return exitCodeFor(fragment.error());
+    }
+    const std::filesystem::path path = dir / (stem + "_viewer.html");
+    if (Status s = writeFileAtomic(path, standaloneViewerPage(*fragment)); !s) {
+      err << "station generic: " << s.error().toString() << "\n";
+      return exitCodeFor(s.error());
+    }
+    out << path.string() << "\n";
+  }
   if (options.previews) {
     auto caster = RayCaster::build(generic.skin);
     if (!caster) {
@@ -132,6 +147,7 @@ void addGenericCommand(CLI::App& app, CommandAction& action) {
                   "BVH clip to animate the exports with (default: built-in walk)");
   cmd->add_option("--fps", options->fps, "frame rate of the exported motion")->check(CLI::Range(1.0, 240.0));
   cmd->add_flag("--previews", options->previews, "also render front, side and back PNG previews");
+  cmd->add_flag("--viewer", options->viewer, "also write a self-contained HTML page that plays it (X_ITE)");
   cmd->add_flag("!--no-check", options->check, "skip the closed-manifold / self-intersection check");
   cmd->callback([options, &action] {
     action = [options](std::ostream& out, std::ostream& err) { return runGeneric(*options, out, err); };

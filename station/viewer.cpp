@@ -42,13 +42,41 @@ Result<std::string> embeddedViewer(const exporter::AvatarExport& avatar, const s
     options.textureUrl = "data:image/png;base64," + base64(png);
   }
   STATION_ASSIGN_OR_RETURN(const std::string x3d, exporter::encodeX3d(avatar, options));
-  return "<style>" + *css + "</style><script>" + scriptSafe(*core) + "</script><script>" + scriptSafe(*hanim) +
-         "</script><script type=\"model/x3d+xml\" id=\"avatar-x3d\">" + scriptSafe(x3d) +
+  // X_ITE finds its files relative to document.currentScript.src, which is empty for an inline script, and
+  // loads its components with import(): point it at the page while it starts, map every component the
+  // avatar's Immersive profile needs to an inlined data: module with an import map, and hand it its style
+  // sheet as a data URL (the canvas only shows once x_ite.css has loaded; its decorative images are dropped).
+  std::string style = *css;
+  for (std::size_t at = style.find("url("); at != std::string::npos; at = style.find("url(", at + 4)) {
+    const std::size_t close = style.find(')', at);
+    if (close == std::string::npos) break;
+    style.replace(at, close - at + 1, "url(data:,)");
+  }
+  std::string imports;
+  for (const char* name : {"EventUtilities", "Geometry2D", "KeyDeviceSensor", "Scripting", "Text", "HAnim"}) {
+    auto module = readFile(dir / "assets" / "components" / (std::string(name) + "Component.min.js"));
+    if (!module) continue;
+    imports += "['" + std::string(name) + "', 'data:text/javascript;base64," + base64(*module) + "'],";
+  }
+  const std::string shim =
+      "<script>Object.defineProperty(document, 'currentScript', {configurable: true, get: () => ({src: "
+      "document.location.href})});(() => {const set = Element.prototype.setAttribute;"
+      "Element.prototype.setAttribute = function (name, value) {"
+      "if (name === 'integrity' && this.tagName === 'LINK') return;"
+      "if (name === 'href' && String(value).endsWith('/x_ite.css')) value = 'data:text/css;base64," + base64(style) +
+      "';return set.call(this, name, value); };"
+      "const map = {imports: {}};for (const [name, url] of [" + imports + "]) {"
+      "for (const suffix of ['.js', '.min.js']) map.imports[new URL('assets/components/' + name + 'Component' + "
+      "suffix, document.location.href).href] = url; }"
+      "const s = document.createElement('script'); s.type = 'importmap'; s.textContent = JSON.stringify(map);"
+      "document.head.appendChild(s);})();</script>";
+  return shim + "<script>" + scriptSafe(*core) + "</script><script>delete document.currentScript;</script><script type=\"text/plain\" id=\"avatar-x3d\">" + base64(x3d) +
          "</script><x3d-canvas id=\"avatar-canvas\" splashScreen=\"false\" contextMenu=\"false\"></x3d-canvas>"
          "<p id=\"viewer-state\">loading the avatar…</p><script>(async () => {"
          "const state = document.getElementById('viewer-state');"
          "try { const browser = X3D.getBrowser(document.getElementById('avatar-canvas'));"
-         "const scene = await browser.createX3DFromString(document.getElementById('avatar-x3d').textContent);"
+         "const bytes = Uint8Array.from(atob(document.getElementById('avatar-x3d').textContent), (c) => c.charCodeAt(0));"
+         "const scene = await browser.createX3DFromString(new TextDecoder().decode(bytes));"
          "await browser.replaceWorld(scene); state.textContent = 'the avatar plays its motion (drag to turn)';"
          "state.dataset.loaded = 'true'; } catch (e) { state.textContent = 'viewer error: ' + e; }"
          "})();</script>";

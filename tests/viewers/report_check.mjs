@@ -90,6 +90,12 @@ async function main() {
   }
   if (args.options.shot) await writeFile(args.options.shot, Buffer.from(await page.screenshot({ type: "png", fullPage: true })));
 
+  // X_ITE asks for its UI font and an optional tangent generator; both fail quietly offline and change
+  // nothing in the picture, so they are listed but not counted.
+  const optional = (url) => /\/assets\/fonts\/|\/assets\/lib\/mikktspace|\/favicon\.ico/.test(url);
+  const ignoredRequests = log.failedRequests.filter(optional);
+  log.failedRequests = log.failedRequests.filter((u) => !optional(u));
+  log.errors = log.errors.filter((e) => !e.startsWith("Failed to load resource") || log.failedRequests.length);
   const reasons = [];
   const broken = images.filter((i) => !i.ok);
   if (images.length < 4) reasons.push(`only ${images.length} pictures in the report`);
@@ -104,7 +110,7 @@ async function main() {
   } else {
     reasons.push("no 3D viewer in the report (X_ITE not bundled?)");
   }
-  const result = { check: kCheck, report, ok: reasons.length === 0, images: images.length, viewer, reasons };
+  const result = { check: kCheck, report, ok: reasons.length === 0, images: images.length, viewer, ignoredRequests, reasons };
   return finish(result, reasons.length ? kExitFail : kExitPass);
 }
 
