@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/camera_json.h"
 #include "core/fs.h"
 #include "core/meshio/mesh_io.h"
 
@@ -13,21 +14,6 @@ nlohmann::json points(const std::vector<NamedPoint>& list) {
   for (const NamedPoint& p : list)
     out[p.name] = {p.position.x(), p.position.y(), p.position.z()};
   return out;
-}
-
-nlohmann::json cameraJson(const CameraModel& c) {
-  const Eigen::Matrix4d m = c.worldFromCamera.matrix();
-  nlohmann::json pose = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r)
-    pose.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-  return {{"width", c.width},
-          {"height", c.height},
-          {"fx", c.fx},
-          {"fy", c.fy},
-          {"cx", c.cx},
-          {"cy", c.cy},
-          {"distortion", {c.k1, c.k2, c.p1, c.p2, c.k3}},
-          {"world_from_camera", pose}};
 }
 
 }  // namespace
@@ -43,14 +29,14 @@ Status writeBodyTruth(const SimBooth& booth, const std::filesystem::path& dir) {
   STATION_TRY(writeFileAtomic(dir / "landmarks.json", landmarks.dump(2) + "\n"));
   nlohmann::json rig = {{"seed", booth.options().seed}, {"noise", booth.options().noisePreset}};
   for (const RangeHead& h : booth.rig().heads) {
-    nlohmann::json j = cameraJson(h.camera);
+    nlohmann::json j = cameraToJson(h.camera);
     j["min_range_m"] = h.minRangeMetres;
     j["max_range_m"] = h.maxRangeMetres;
     j["depth_scale_m"] = 0.001;
     rig["range_heads"][h.name] = j;
   }
   for (const PhotoCamera& p : booth.rig().photos)
-    rig["photo_cameras"][p.name] = cameraJson(p.camera);
+    rig["photo_cameras"][p.name] = cameraToJson(p.camera);
   return writeFileAtomic(dir / "rig.json", rig.dump(2) + "\n");
 }
 

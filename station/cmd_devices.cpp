@@ -4,7 +4,6 @@
 
 #include "station/commands.h"
 #include "station/devices.h"
-#include "station/embedded_config.h"
 #include "station/exit_codes.h"
 
 namespace station {
@@ -43,8 +42,7 @@ std::string health(SourceT& source, ModeT mode, int timeoutMs, bool& healthy) {
 }
 
 int runDevices(const DevicesOptions& o, std::ostream& out, std::ostream& err) {
-  auto config = o.config.empty() ? parseStationConfig(embeddedDemoConfig(), "demo.yaml (embedded)", ".", o.overrides)
-                                 : loadStationConfig(o.config, o.overrides);
+  auto config = loadStationConfigOrDemo(o.config, o.overrides);
   if (!config) {
     err << "station devices: " << config.error().toString() << "\n";
     return exitCodeFor(config.error());
@@ -60,8 +58,9 @@ int runDevices(const DevicesOptions& o, std::ostream& out, std::ostream& err) {
     return exitCodeFor(sources.error());
   }
   bool allHealthy = true;
-  out << std::left << std::setw(14) << "id" << std::setw(7) << "kind" << std::setw(8) << "driver" << std::setw(18)
-      << "model" << "health\n";
+  out << std::left << std::setw(14) << "id" << std::setw(7) << "kind" << std::setw(8) << "driver"
+      << std::setw(18) << "model"
+      << "health\n";
   const Config& c = config->config;
   for (std::size_t i = 0; i < c.size("capture.devices"); ++i) {
     const Config block = c.item("capture.devices", i);
@@ -80,8 +79,8 @@ int runDevices(const DevicesOptions& o, std::ostream& out, std::ostream& err) {
         model = s->info().model;
       }
     allHealthy &= healthy;
-    out << std::setw(14) << id << std::setw(7) << block.getString("kind") << std::setw(8) << block.getString("driver")
-        << std::setw(18) << model << text << "\n";
+    out << std::setw(14) << id << std::setw(7) << block.getString("kind") << std::setw(8)
+        << block.getString("driver") << std::setw(18) << model << text << "\n";
   }
   if (!allHealthy) {
     err << "station devices: some devices are not healthy (see the health column)\n";
@@ -98,7 +97,9 @@ void addDevicesCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("config", o->config, "session config (default: the embedded demo)");
   cmd->add_option("--set", o->overrides, "override a key (repeatable)");
   cmd->add_option("--timeout-ms", o->timeoutMs, "read timeout of the health check (default 3000)");
-  cmd->callback([o, &action] { action = [o](std::ostream& out, std::ostream& err) { return runDevices(*o, out, err); }; });
+  cmd->callback([o, &action] {
+    action = [o](std::ostream& out, std::ostream& err) { return runDevices(*o, out, err); };
+  });
 }
 
 }  // namespace station

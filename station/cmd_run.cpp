@@ -7,7 +7,6 @@
 #include <ostream>
 
 #include "station/commands.h"
-#include "station/embedded_config.h"
 #include "station/exit_codes.h"
 #include "station/pipeline.h"
 #include "station/session_command.h"
@@ -16,7 +15,9 @@ namespace station {
 namespace {
 
 std::atomic<bool> gCancel{false};
-extern "C" void onInterrupt(int) { gCancel.store(true); }
+extern "C" void onInterrupt(int) {
+  gCancel.store(true);
+}
 
 struct RunOptions {
   std::string config;  // empty = the embedded demo config
@@ -57,13 +58,13 @@ ProgressMode progressMode(const std::string& text) {
 }
 
 int runRun(const RunOptions& o, std::ostream& out, std::ostream& err) {
-  auto config = o.config.empty() ? parseStationConfig(embeddedDemoConfig(), "demo.yaml (embedded)", ".", o.overrides)
-                                 : loadStationConfig(o.config, o.overrides);
+  auto config = loadStationConfigOrDemo(o.config, o.overrides);
   if (!config) {
     err << "station run: " << config.error().toString() << "\n";
     return exitCodeFor(config.error());
   }
-  const std::string sessions = o.sessions.empty() ? config->config.getString("session.sessions_dir") : o.sessions;
+  const std::string sessions =
+      o.sessions.empty() ? config->config.getString("session.sessions_dir") : o.sessions;
   auto store = acquisition::SessionStore::open(sessions);
   if (!store) {
     err << "station run: " << store.error().toString() << "\n";
@@ -98,28 +99,36 @@ void addCommon(CLI::App* cmd, RunOptions& o) {
 
 void addRunCommands(CLI::App& app, CommandAction& action) {
   auto run = std::make_shared<RunOptions>();
-  auto* r = app.add_subcommand("run", "run one whole session: capture, fuse, photo-clone, refine, export, report");
-  r->add_option("config", run->config, "session config (YAML); default: the embedded demo (config/demo.yaml)");
+  auto* r =
+      app.add_subcommand("run", "run one whole session: capture, fuse, photo-clone, refine, export, report");
+  r->add_option("config", run->config,
+                "session config (YAML); default: the embedded demo (config/demo.yaml)");
   r->add_option("--set", run->overrides, "override a key: capture.frames_per_head=3 (repeatable)");
   r->add_option("--label", run->label, "visitor label stored with the session");
   addCommon(r, *run);
-  r->callback([run, &action] { action = [run](std::ostream& o, std::ostream& e) { return runRun(*run, o, e); }; });
+  r->callback(
+      [run, &action] { action = [run](std::ostream& o, std::ostream& e) { return runRun(*run, o, e); }; });
 
   auto resume = std::make_shared<RunOptions>();
   auto* s = app.add_subcommand("resume", "continue a session from its last finished stage");
   s->add_option("id", resume->id, "session id (`station sessions list`)")->required();
   addCommon(s, *resume);
   s->callback([resume, &action] {
-    action = [resume](std::ostream& o, std::ostream& e) { return runOnSession(*resume, "resume", resumeSession, o, e); };
+    action = [resume](std::ostream& o, std::ostream& e) {
+      return runOnSession(*resume, "resume", resumeSession, o, e);
+    };
   });
 
   auto fit = std::make_shared<RunOptions>();
-  auto* f = app.add_subcommand("fit", "re-run fitting and export from what is on disk (e.g. after editing "
-                                      "body/features.json)");
+  auto* f = app.add_subcommand("fit",
+                               "re-run fitting and export from what is on disk (e.g. after editing "
+                               "body/features.json)");
   f->add_option("id", fit->id, "session id")->required();
   addCommon(f, *fit);
   f->callback([fit, &action] {
-    action = [fit](std::ostream& o, std::ostream& e) { return runOnSession(*fit, "fit", refitSession, o, e); };
+    action = [fit](std::ostream& o, std::ostream& e) {
+      return runOnSession(*fit, "fit", refitSession, o, e);
+    };
   });
 }
 

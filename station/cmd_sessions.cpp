@@ -57,8 +57,8 @@ int list(const SessionsOptions& o, std::ostream& out, std::ostream& err) {
   out << std::left << std::setw(22) << "id" << std::setw(21) << "created (UTC)" << std::setw(26) << "state"
       << "label\n";
   for (const SessionRecord& r : *all)
-    out << std::setw(22) << r.id << std::setw(21) << when(r.createdNs) << std::setw(26) << stateText(r) << r.label
-        << "\n";
+    out << std::setw(22) << r.id << std::setw(21) << when(r.createdNs) << std::setw(26) << stateText(r)
+        << r.label << "\n";
   return kExitOk;
 }
 
@@ -72,8 +72,8 @@ int show(const SessionsOptions& o, std::ostream& out, std::ostream& err) {
   out << "created  " << when(r->createdNs) << " UTC\nupdated  " << when(r->updatedNs) << " UTC\nconfig   "
       << r->configName << "\nfolder   " << r->dir.string() << "\n";
   for (const acquisition::StageTiming& t : r->stages)
-    out << "stage    " << std::left << std::setw(8) << t.stage << std::fixed << std::setprecision(2) << t.seconds
-        << " s, peak " << (t.peakRssBytes >> 20) << " MiB\n";
+    out << "stage    " << std::left << std::setw(8) << t.stage << std::fixed << std::setprecision(2)
+        << t.seconds << " s, peak " << (t.peakRssBytes >> 20) << " MiB\n";
   const SessionLayout layout{r->dir};
   if (fs::exists(layout.reportHtml())) out << "report   " << layout.reportHtml().string() << "\n";
   return kExitOk;
@@ -85,16 +85,18 @@ int exportSession(const SessionsOptions& o, std::ostream& out, std::ostream& err
   auto r = store->get(o.id);
   if (!r) return fail("export", r.error(), err);
   if (r->state != acquisition::SessionState::kExported) {
-    return fail("export",
-                Error(ErrorCode::kFailedPrecondition, "session " + o.id + " is " + stateText(*r) +
-                                                          ": nothing exported yet (`station resume " + o.id + "`)"),
-                err);
+    return fail(
+        "export",
+        Error(ErrorCode::kFailedPrecondition, "session " + o.id + " is " + stateText(*r) +
+                                                  ": nothing exported yet (`station resume " + o.id + "`)"),
+        err);
   }
   const SessionLayout layout{r->dir};
   const fs::path dest(o.out);
   std::error_code ec;
   fs::create_directories(dest, ec);
-  if (ec) return fail("export", Error(ErrorCode::kIo, "cannot create " + dest.string() + ": " + ec.message()), err);
+  if (ec)
+    return fail("export", Error(ErrorCode::kIo, "cannot create " + dest.string() + ": " + ec.message()), err);
   std::size_t copied = 0;
   auto copy = [&](const fs::path& from, const fs::path& to) -> Status {
     if (!fs::exists(from)) return {};
@@ -102,8 +104,8 @@ int exportSession(const SessionsOptions& o, std::ostream& out, std::ostream& err
     ++copied;
     return writeFileAtomic(to, bytes);
   };
-  for (const char* name : {"avatar.wrl", "avatar.x3d", "avatar.glb", "avatar.png", "avatar_capture.ply",
-                           "features.json"}) {
+  for (const char* name :
+       {"avatar.wrl", "avatar.x3d", "avatar.glb", "avatar.png", "avatar_capture.ply", "features.json"}) {
     if (Status s = copy(layout.body() / name, dest / name); !s) return fail("export", s.error(), err);
   }
   for (const fs::path& f : {layout.report(), layout.reportHtml(), layout.scan()}) {
@@ -135,19 +137,23 @@ void addSessionsCommand(CLI::App& app, CommandAction& action) {
   cmd->fallthrough();  // --sessions may also follow the subcommand
   cmd->add_option("--sessions", o->sessions, "sessions folder (default \"sessions\")");
   auto* l = cmd->add_subcommand("list", "every session, newest first");
-  l->callback([o, &action] { action = [o](std::ostream& out, std::ostream& err) { return list(*o, out, err); }; });
+  l->callback(
+      [o, &action] { action = [o](std::ostream& out, std::ostream& err) { return list(*o, out, err); }; });
   auto* s = cmd->add_subcommand("show", "one session: state, timings, folder, report");
   s->add_option("id", o->id, "session id")->required();
-  s->callback([o, &action] { action = [o](std::ostream& out, std::ostream& err) { return show(*o, out, err); }; });
+  s->callback(
+      [o, &action] { action = [o](std::ostream& out, std::ostream& err) { return show(*o, out, err); }; });
   auto* e = cmd->add_subcommand("export", "copy a session's avatar files and report to a folder");
   e->add_option("id", o->id, "session id")->required();
   e->add_option("--out", o->out, "destination folder (created)")->required();
-  e->callback(
-      [o, &action] { action = [o](std::ostream& out, std::ostream& err) { return exportSession(*o, out, err); }; });
+  e->callback([o, &action] {
+    action = [o](std::ostream& out, std::ostream& err) { return exportSession(*o, out, err); };
+  });
   auto* d = cmd->add_subcommand("delete", "remove every trace of a session (files and index rows)");
   d->add_option("id", o->id, "session id")->required();
   d->add_flag("--yes", o->yes, "confirm");
-  d->callback([o, &action] { action = [o](std::ostream& out, std::ostream& err) { return remove(*o, out, err); }; });
+  d->callback(
+      [o, &action] { action = [o](std::ostream& out, std::ostream& err) { return remove(*o, out, err); }; });
 }
 
 }  // namespace station

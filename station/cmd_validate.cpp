@@ -37,16 +37,19 @@ int runValidate(const ValidateOptions& o, std::ostream& out, std::ostream& err) 
     if (std::find(names.begin(), names.end(), driver) != names.end()) continue;
     std::string p = "capture.devices[" + std::to_string(i) + "].driver: no " + block.getString("kind") +
                     " driver '" + driver + "' in this build (have:";
-    for (const std::string& n : names) p += " " + n;
+    for (const std::string& n : names)
+      p += " " + n;
     problems.push_back(p + ")");
   }
   if (!problems.empty()) {
     err << "station validate: " << o.config << ": " << problems.size() << " problem(s):\n";
-    for (const std::string& p : problems) err << "  " << p << "\n";
+    for (const std::string& p : problems)
+      err << "  " << p << "\n";
     return kExitBadInput;
   }
   out << o.config << ": valid (" << config->config.size("capture.devices") << " devices)\n";
-  for (const std::string& n : config->notes) out << "  " << n << "\n";
+  for (const std::string& n : config->notes)
+    out << "  " << n << "\n";
   if (o.effective) out << config->config.dumpEffective();
   return kExitOk;
 }
@@ -54,8 +57,9 @@ int runValidate(const ValidateOptions& o, std::ostream& out, std::ostream& err) 
 }  // namespace
 
 void addConfigKeysCommand(CLI::App& app, CommandAction& action) {
-  auto* cmd = app.add_subcommand("config-keys", "print every config key (type, default, range, unit, meaning) as "
-                                                "a Markdown table (config/README.md holds it)");
+  auto* cmd = app.add_subcommand("config-keys",
+                                 "print every config key (type, default, range, unit, meaning) as "
+                                 "a Markdown table (config/README.md holds it)");
   cmd->callback([&action] {
     action = [](std::ostream& out, std::ostream&) {
       out << stationSchema().markdown();
@@ -70,7 +74,9 @@ void addValidateCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("config", o->config, "session config (YAML)")->required();
   cmd->add_option("--set", o->overrides, "override a key (repeatable)");
   cmd->add_flag("--effective", o->effective, "also print the config with every default filled in");
-  cmd->callback([o, &action] { action = [o](std::ostream& out, std::ostream& err) { return runValidate(*o, out, err); }; });
+  cmd->callback([o, &action] {
+    action = [o](std::ostream& out, std::ostream& err) { return runValidate(*o, out, err); };
+  });
 }
 
 }  // namespace station

@@ -8,7 +8,8 @@ namespace station {
 Result<std::unique_ptr<StationDrivers>> makeStationDrivers(const StationConfig& config) {
   auto drivers = std::make_unique<StationDrivers>();
   if (config.config.has("sim")) {
-    STATION_ASSIGN_OR_RETURN(sim::SimOptions options, sim::simOptionsFromConfig(config.config, config.baseDir));
+    STATION_ASSIGN_OR_RETURN(sim::SimOptions options,
+                             sim::simOptionsFromConfig(config.config, config.baseDir));
     drivers->simBooth = sim::lazyBooth(std::move(options));
     STATION_TRY(sim::registerSimDrivers(drivers->registry, drivers->simBooth));
   }

@@ -15,7 +15,8 @@ Result<animation::Motion> loadExportMotion(const std::string& spec, double fps) 
   auto clip = animation::retargetBvh(bvh, retarget);
   if (!clip) return clip.error().withContext(spec);
   if (!clip->report.unknownJoints.empty()) {
-    logger("station")->info("{}: {} joints not mapped to H-Anim (ignored)", spec, clip->report.unknownJoints.size());
+    logger("station")->info("{}: {} joints not mapped to H-Anim (ignored)", spec,
+                            clip->report.unknownJoints.size());
   }
   return std::move(clip->motion);
 }

@@ -53,7 +53,8 @@ Result<SessionRun> runStages(SessionStore& store, const std::string& id, const S
   SessionState state = reached(record);
   for (const StageDef& stage : kStages) {
     if (state > stage.before) continue;  // already done
-    if (cancel && cancel->load()) return Error(ErrorCode::kCancelled, "session " + id + " stopped on request");
+    if (cancel && cancel->load())
+      return Error(ErrorCode::kCancelled, "session " + id + " stopped on request");
     if (stage.during != state) STATION_TRY(store.setState(id, stage.during));
     progress.event({"stage-start", stage.name, "", 0, 0, ""});
     const auto start = std::chrono::steady_clock::now();
@@ -100,10 +101,11 @@ Result<SessionRun> runNewSession(const StationConfig& config, SessionStore& stor
   STATION_TRY(writeFileAtomic(layout.config(), "# The config as run by station " STATION_VERSION
                                                ", every default filled in.\n" +
                                                    config.config.dumpEffective()));
-  const json origin = {{"config", name},
-                       {"base_dir", fs::absolute(config.baseDir.empty() ? fs::path(".") : config.baseDir).string()},
-                       {"station_version", STATION_VERSION},
-                       {"notes", config.notes}};
+  const json origin = {
+      {"config", name},
+      {"base_dir", fs::absolute(config.baseDir.empty() ? fs::path(".") : config.baseDir).string()},
+      {"station_version", STATION_VERSION},
+      {"notes", config.notes}};
   STATION_TRY(writeFileAtomic(layout.origin(), origin.dump(2) + "\n"));
   progress.event({"session", "", "", 0, 0, "session " + record.id + " in " + record.dir.string()});
   return runStages(store, record.id, config, progress, cancel);
@@ -119,8 +121,9 @@ Result<SessionRun> resumeSession(SessionStore& store, const std::string& id, Pro
     return run;
   }
   STATION_ASSIGN_OR_RETURN(const StationConfig config, sessionConfig(SessionLayout{record.dir}));
-  progress.event({"session", "", "", 0, 0,
-                  "resuming session " + id + " after stage state '" + sessionStateName(reached(record)) + "'"});
+  progress.event(
+      {"session", "", "", 0, 0,
+       "resuming session " + id + " after stage state '" + sessionStateName(reached(record)) + "'"});
   return runStages(store, id, config, progress, cancel);
 }
 
@@ -128,9 +131,9 @@ Result<SessionRun> refitSession(SessionStore& store, const std::string& id, Prog
                                 const std::atomic<bool>* cancel) {
   STATION_ASSIGN_OR_RETURN(const SessionRecord record, store.get(id));
   if (reached(record) < SessionState::kFused) {
-    return Error(ErrorCode::kFailedPrecondition,
-                 "session " + id + " has not been fused yet (state " + sessionStateName(reached(record)) +
-                     "): run `station resume " + id + "` first");
+    return Error(ErrorCode::kFailedPrecondition, "session " + id + " has not been fused yet (state " +
+                                                     sessionStateName(reached(record)) +
+                                                     "): run `station resume " + id + "` first");
   }
   STATION_ASSIGN_OR_RETURN(const StationConfig config, sessionConfig(SessionLayout{record.dir}));
   STATION_TRY(store.setState(id, SessionState::kFused));

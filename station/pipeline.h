@@ -47,8 +47,9 @@ struct SessionRun {
 };
 
 // Creates a session for this config (session.yaml = the config as run) and runs every stage.
-Result<SessionRun> runNewSession(const StationConfig& config, acquisition::SessionStore& store, Progress& progress,
-                                 const std::string& label, const std::atomic<bool>* cancel = nullptr);
+Result<SessionRun> runNewSession(const StationConfig& config, acquisition::SessionStore& store,
+                                 Progress& progress, const std::string& label,
+                                 const std::atomic<bool>* cancel = nullptr);
 // Continues a session from its last finished stage (the config as run is read back from session.yaml).
 Result<SessionRun> resumeSession(acquisition::SessionStore& store, const std::string& id, Progress& progress,
                                  const std::atomic<bool>* cancel = nullptr);

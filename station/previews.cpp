@@ -31,7 +31,8 @@ Result<ImageRgb8> besidePhoto(const Mesh& mesh, const CameraModel& camera, const
                               const ImageRgb8& plate, const ImageRgb8* texture) {
   STATION_ASSIGN_OR_RETURN(const RayCaster caster, RayCaster::build(mesh));
   RenderOptions options;
-  options.backgroundPlate = plate.width() == camera.width && plate.height() == camera.height ? &plate : nullptr;
+  options.backgroundPlate =
+      plate.width() == camera.width && plate.height() == camera.height ? &plate : nullptr;
   options.texture = mesh.hasUvs() ? texture : nullptr;
   STATION_ASSIGN_OR_RETURN(const ImageRgb8 render, renderRgb(mesh, caster, camera, options));
   return sideBySide({&photo, &render});
@@ -45,7 +46,8 @@ Rgb8 heat(double t) {
   const double r = std::clamp(4.0 * t - 2.0, 0.0, 1.0);
   const double g = t < 0.75 ? std::clamp(4.0 * t, 0.0, 1.0) : std::clamp(4.0 - 4.0 * t, 0.0, 1.0);
   const double b = std::clamp(2.0 - 4.0 * t, 0.0, 1.0);
-  return Rgb8(static_cast<std::uint8_t>(255 * r), static_cast<std::uint8_t>(255 * g), static_cast<std::uint8_t>(255 * b));
+  return Rgb8(static_cast<std::uint8_t>(255 * r), static_cast<std::uint8_t>(255 * g),
+              static_cast<std::uint8_t>(255 * b));
 }
 
 }  // namespace
@@ -62,12 +64,14 @@ ImageRgb8 heatLegend(int width, int height) {
   for (int x = 0; x < width; ++x) {
     const Rgb8 c = heat(double(x) / std::max(1, width - 1));
     for (int y = 0; y < height; ++y)
-      for (int k = 0; k < 3; ++k) legend.at(x, y, k) = c[k];
+      for (int k = 0; k < 3; ++k)
+        legend.at(x, y, k) = c[k];
   }
   return legend;
 }
 
-void drawMarkers(ImageRgb8& image, const std::vector<Eigen::Vector2d>& pixels, const Rgb8& colour, int radius) {
+void drawMarkers(ImageRgb8& image, const std::vector<Eigen::Vector2d>& pixels, const Rgb8& colour,
+                 int radius) {
   for (const Eigen::Vector2d& p : pixels) {
     const int cx = static_cast<int>(std::floor(p.x())), cy = static_cast<int>(std::floor(p.y()));
     for (int dy = -radius; dy <= radius; ++dy) {
@@ -76,7 +80,8 @@ void drawMarkers(ImageRgb8& image, const std::vector<Eigen::Vector2d>& pixels, c
         if (x < 0 || y < 0 || x >= image.width() || y >= image.height()) continue;
         const double r = std::sqrt(double(dx * dx + dy * dy));
         if (r > radius || (r < radius - 1.5 && r > 1.5)) continue;  // ring + dot
-        for (int k = 0; k < 3; ++k) image.at(x, y, k) = colour[k];
+        for (int k = 0; k < 3; ++k)
+          image.at(x, y, k) = colour[k];
       }
     }
   }
@@ -93,7 +98,8 @@ ImageRgb8 sideBySide(const std::vector<const ImageRgb8*>& images) {
   for (const ImageRgb8* i : images) {
     for (int y = 0; y < i->height(); ++y)
       for (int x = 0; x < i->width(); ++x)
-        for (int k = 0; k < 3; ++k) out.at(x0 + x, y, k) = i->channels() == 3 ? i->at(x, y, k) : i->at(x, y, 0);
+        for (int k = 0; k < 3; ++k)
+          out.at(x0 + x, y, k) = i->channels() == 3 ? i->at(x, y, k) : i->at(x, y, 0);
     x0 += i->width();
   }
   return out;

@@ -24,7 +24,8 @@ std::vector<Rgb8> heatColours(const std::vector<float>& distances, double fullSc
 // A horizontal colour bar legend for heatColours, labelled by the caller.
 ImageRgb8 heatLegend(int width, int height);
 // Draws a marker (a ring and a centre dot) at each pixel position, in place.
-void drawMarkers(ImageRgb8& image, const std::vector<Eigen::Vector2d>& pixels, const Rgb8& colour, int radius);
+void drawMarkers(ImageRgb8& image, const std::vector<Eigen::Vector2d>& pixels, const Rgb8& colour,
+                 int radius);
 // Concatenates images left to right (heights padded with white to the tallest).
 ImageRgb8 sideBySide(const std::vector<const ImageRgb8*>& images);
 

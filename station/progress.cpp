@@ -10,7 +10,9 @@ namespace station {
 
 namespace {
 
-double seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
+double seconds(std::chrono::steady_clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
 
 std::string fixed(double value, int decimals) {
   char text[32];
@@ -21,12 +23,18 @@ std::string fixed(double value, int decimals) {
 }  // namespace
 
 bool parseProgressMode(const std::string& text, ProgressMode& mode) {
-  if (text == "auto") mode = ProgressMode::kAuto;
-  else if (text == "bar") mode = ProgressMode::kBar;
-  else if (text == "plain") mode = ProgressMode::kPlain;
-  else if (text == "json") mode = ProgressMode::kJson;
-  else if (text == "quiet") mode = ProgressMode::kQuiet;
-  else return false;
+  if (text == "auto")
+    mode = ProgressMode::kAuto;
+  else if (text == "bar")
+    mode = ProgressMode::kBar;
+  else if (text == "plain")
+    mode = ProgressMode::kPlain;
+  else if (text == "json")
+    mode = ProgressMode::kJson;
+  else if (text == "quiet")
+    mode = ProgressMode::kQuiet;
+  else
+    return false;
   return true;
 }
 
@@ -47,8 +55,8 @@ void Progress::event(ProgressEvent e) {
     case ProgressMode::kJson:
       out_ << "{\"t\":" << fixed(seconds(now - start_), 3) << ",\"kind\":\"" << jsonEscape(e.kind)
            << "\",\"stage\":\"" << jsonEscape(e.stage) << "\",\"device\":\"" << jsonEscape(e.device)
-           << "\",\"done\":" << e.done << ",\"total\":" << e.total << ",\"message\":\"" << jsonEscape(e.message)
-           << "\"}\n"
+           << "\",\"done\":" << e.done << ",\"total\":" << e.total << ",\"message\":\""
+           << jsonEscape(e.message) << "\"}\n"
            << std::flush;
       return;
     case ProgressMode::kPlain:
@@ -56,7 +64,10 @@ void Progress::event(ProgressEvent e) {
       if (e.kind == "progress" && !e.device.empty()) return;
       if (e.kind == "stage-start") e.message = "started";
       out_ << "[" << fixed(seconds(now - start_), 1) << " s] " << (e.stage.empty() ? "" : e.stage + ": ")
-           << (e.kind == "warning" ? "warning: " : e.kind == "error" ? "error: " : "") << e.message;
+           << (e.kind == "warning" ? "warning: "
+               : e.kind == "error" ? "error: "
+                                   : "")
+           << e.message;
       if (e.kind == "progress" && e.total > 0) out_ << " (" << fixed(100.0 * e.done / e.total, 0) << "%)";
       out_ << "\n" << std::flush;
       return;
@@ -74,8 +85,8 @@ void Progress::bar(const ProgressEvent& e) {
     const double elapsed = seconds(now - stageStart_);
     const int width = 30;
     const int filled = static_cast<int>(std::round(share * width));
-    std::string line = "\r" + stage_ + " [" + std::string(filled, '#') + std::string(width - filled, '.') + "] " +
-                       fixed(100.0 * share, 0) + "% " + fixed(elapsed, 1) + " s";
+    std::string line = "\r" + stage_ + " [" + std::string(filled, '#') + std::string(width - filled, '.') +
+                       "] " + fixed(100.0 * share, 0) + "% " + fixed(elapsed, 1) + " s";
     if (share > 0.02 && share < 1.0) line += ", ~" + fixed(elapsed * (1.0 - share) / share, 1) + " s left";
     if (!e.message.empty()) line += "  " + e.message;
     out_ << line << "\033[K" << std::flush;

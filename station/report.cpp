@@ -22,7 +22,8 @@ std::string base64(std::string_view bytes) {
   out.reserve((bytes.size() + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8) |
                        static_cast<unsigned char>(bytes[i + 2]);
     out += table[(v >> 18) & 63];
     out += table[(v >> 12) & 63];
@@ -56,11 +57,20 @@ std::string html(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -103,7 +113,8 @@ json drawFeatures(const SessionLayout& layout) {
     drawMarkers(*photoImage, automatic, Rgb8(230, 30, 30), radius);
     drawMarkers(*photoImage, edited, Rgb8(20, 160, 230), radius);
     const std::string name = "preview/features_" + camera + ".png";
-    if (writePng(layout.dir / name, *photoImage)) out.push_back({{"view", camera}, {"file", name}, {"points", view->points.size()}});
+    if (writePng(layout.dir / name, *photoImage))
+      out.push_back({{"view", camera}, {"file", name}, {"points", view->points.size()}});
   }
   return out;
 }
@@ -114,9 +125,9 @@ std::string measurementTable(const json& measurements) {
   for (const json& m : measurements) {
     const std::string unit = m.value("unit", "m");
     const double value = m.value("value", 0.0);
-    t += "<tr><td>" + html(m.value("key", "")) + "</td><td>" + html(m.value("iso_name", m.value("isoName", ""))) +
-         "</td><td class=num>" + (unit == "m" ? number(value * 100, 1) + " cm" : number(value, 3) + " " + html(unit)) +
-         "</td></tr>";
+    t += "<tr><td>" + html(m.value("key", "")) + "</td><td>" +
+         html(m.value("iso_name", m.value("isoName", ""))) + "</td><td class=num>" +
+         (unit == "m" ? number(value * 100, 1) + " cm" : number(value, 3) + " " + html(unit)) + "</td></tr>";
   }
   return t + "</table>";
 }
@@ -127,7 +138,8 @@ std::string qualityTable(const json& fit, const json& fuse) {
     t += "<tr><td>" + html(name) + "</td><td class=num>" + value + "</td></tr>";
   };
   if (fit.contains("provenance"))
-    for (auto& [k, v] : fit["provenance"].items()) row("share of vertices from " + k, number(v.get<double>() * 100, 1) + " %");
+    for (auto& [k, v] : fit["provenance"].items())
+      row("share of vertices from " + k, number(v.get<double>() * 100, 1) + " %");
   if (fit.contains("truth")) {
     const json& truth = fit["truth"];
     if (truth.contains("avatar_to_truth")) {
@@ -135,12 +147,14 @@ std::string qualityTable(const json& fit, const json& fuse) {
       row("avatar → truth, p95", number(truth["avatar_to_truth"]["p95_mm"], 2) + " mm");
       row("truth → avatar, p95", number(truth["truth_to_avatar"]["p95_mm"], 2) + " mm");
     }
-    if (truth.contains("joints")) row("joint centres vs truth, mean", number(truth["joints"]["mean_mm"], 1) + " mm");
+    if (truth.contains("joints"))
+      row("joint centres vs truth, mean", number(truth["joints"]["mean_mm"], 1) + " mm");
   }
   if (fuse.contains("truth")) {
     row("scan → truth, mean", number(fuse["truth"]["scan_to_truth"]["mean_mm"], 2) + " mm");
     row("scan → truth, p95", number(fuse["truth"]["scan_to_truth"]["p95_mm"], 2) + " mm");
-    row("truth within 5 mm of the scan", number(fuse["truth"]["truth_to_scan"]["within_tolerance"].get<double>() * 100, 1) + " %");
+    row("truth within 5 mm of the scan",
+        number(fuse["truth"]["truth_to_scan"]["within_tolerance"].get<double>() * 100, 1) + " %");
   }
   return t + "</table>";
 }
@@ -153,24 +167,36 @@ Result<json> buildReportJson(const StageContext& context, const json& files) {
   json stages = json::array();
   for (const char* name : {"capture", "fuse", "fit"}) {
     const json s = readStage(l, name);
-    if (!s.is_null()) stages.push_back({{"stage", name}, {"seconds", s.value("seconds", 0.0)}, {"peak_rss_bytes", s.value("peak_rss_bytes", 0)}});
+    if (!s.is_null())
+      stages.push_back({{"stage", name},
+                        {"seconds", s.value("seconds", 0.0)},
+                        {"peak_rss_bytes", s.value("peak_rss_bytes", 0)}});
   }
   json warnings = json::array();
   for (const json* s : {&capture, &fuse, &fit})
-    if (s->contains("warnings")) for (const json& w : (*s)["warnings"]) warnings.push_back(w);
+    if (s->contains("warnings"))
+      for (const json& w : (*s)["warnings"])
+        warnings.push_back(w);
   if (fit.contains("photo") && fit["photo"].contains("warnings"))
-    for (const json& w : fit["photo"]["warnings"]) warnings.push_back(w);
-  return json{{"schema", kReportSchema},
-              {"versions", {{"station", STATION_VERSION}, {"generic_body", body::kGenericBodyVersion}, {"config", l.config().filename().string()}}},
-              {"session", {{"id", context.sessionId}, {"label", context.config.config.getString("session.label")}}},
-              {"devices", capture.value("devices", json::array())},
-              {"capture", {{"working_range_heads", capture.value("working_range_heads", 0)}, {"working_cameras", capture.value("working_cameras", 0)}}},
-              {"scan", fuse},
-              {"fit", fit},
-              {"measurements", fit.value("measurements", json::array())},
-              {"stages", stages},
-              {"warnings", warnings},
-              {"files", files}};
+    for (const json& w : fit["photo"]["warnings"])
+      warnings.push_back(w);
+  return json{
+      {"schema", kReportSchema},
+      {"versions",
+       {{"station", STATION_VERSION},
+        {"generic_body", body::kGenericBodyVersion},
+        {"config", l.config().filename().string()}}},
+      {"session", {{"id", context.sessionId}, {"label", context.config.config.getString("session.label")}}},
+      {"devices", capture.value("devices", json::array())},
+      {"capture",
+       {{"working_range_heads", capture.value("working_range_heads", 0)},
+        {"working_cameras", capture.value("working_cameras", 0)}}},
+      {"scan", fuse},
+      {"fit", fit},
+      {"measurements", fit.value("measurements", json::array())},
+      {"stages", stages},
+      {"warnings", warnings},
+      {"files", files}};
 }
 
 Status writeReport(const StageContext& context, const exporter::AvatarExport& avatar, const json& filesIn) {
@@ -189,40 +215,52 @@ Status writeReport(const StageContext& context, const exporter::AvatarExport& av
       "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}td.num{text-align:right}"
       ".warn{background:#fff4d6;padding:8px;border-left:4px solid #e0a800}"
       "x3d-canvas{width:480px;height:640px;display:block;border:1px solid #ccc}</style></head><body>";
-  page += "<h1>Booth session " + html(context.sessionId) + "</h1><p>Visitor: " +
-          html(report["session"]["label"].get<std::string>()) + " · station " STATION_VERSION " · generic body v" +
-          std::to_string(body::kGenericBodyVersion) + "</p>";
+  page += "<h1>Booth session " + html(context.sessionId) +
+          "</h1><p>Visitor: " + html(report["session"]["label"].get<std::string>()) +
+          " · station " STATION_VERSION " · generic body v" + std::to_string(body::kGenericBodyVersion) +
+          "</p>";
   if (!report["warnings"].empty()) {
     page += "<div class=warn><b>Warnings</b><ul>";
-    for (const json& w : report["warnings"]) page += "<li>" + html(w.get<std::string>()) + "</li>";
+    for (const json& w : report["warnings"])
+      page += "<li>" + html(w.get<std::string>()) + "</li>";
     page += "</ul></div>";
   }
-  page += "<h2>Avatar (textured, capture pose)</h2>" + image(l, "preview/avatar.png", "avatar front side back");
+  page +=
+      "<h2>Avatar (textured, capture pose)</h2>" + image(l, "preview/avatar.png", "avatar front side back");
   page += "<h2>Scan, photo-cloned body, provenance</h2>" + image(l, "preview/scan.png", "fused scan") +
           image(l, "preview/photo_clone.png", "photo-cloned body") +
-          image(l, "preview/provenance.png", "provenance: green scan, yellow blended, blue photo, magenta feature");
-  page += "<p>Provenance colours: green = scan, yellow = blended, blue = photo, magenta = feature region.</p>";
-  page += "<h2>Scan-to-avatar distance</h2>" + image(l, "preview/error.png", "distance heat map") +
-          "<br>" + image(l, "preview/error_legend.png", "legend") + "<br>0 mm … 10 mm and more (grey: no scan)";
-  page += "<h2>Feature points on the photos</h2><p>Red: found automatically; blue: placed by the operator "
-          "(edit body/features.json and run <code>station fit " + html(context.sessionId) + "</code>).</p>";
-  for (const json& f : files["features_overlays"]) page += image(l, f["file"].get<std::string>(), f["view"].get<std::string>());
+          image(l, "preview/provenance.png",
+                "provenance: green scan, yellow blended, blue photo, magenta feature");
+  page +=
+      "<p>Provenance colours: green = scan, yellow = blended, blue = photo, magenta = feature region.</p>";
+  page += "<h2>Scan-to-avatar distance</h2>" + image(l, "preview/error.png", "distance heat map") + "<br>" +
+          image(l, "preview/error_legend.png", "legend") + "<br>0 mm … 10 mm and more (grey: no scan)";
+  page +=
+      "<h2>Feature points on the photos</h2><p>Red: found automatically; blue: placed by the operator "
+      "(edit body/features.json and run <code>station fit " +
+      html(context.sessionId) + "</code>).</p>";
+  for (const json& f : files["features_overlays"])
+    page += image(l, f["file"].get<std::string>(), f["view"].get<std::string>());
   if (files.contains("beside_photos")) {
     page += "<h2>Photos beside the avatar seen by the same camera</h2>";
-    for (const json& f : files["beside_photos"]) page += image(l, f["file"].get<std::string>(), f["view"].get<std::string>());
+    for (const json& f : files["beside_photos"])
+      page += image(l, f["file"].get<std::string>(), f["view"].get<std::string>());
   }
   page += "<h2>Measurements</h2>" + measurementTable(report["measurements"]);
   page += "<h2>Fit quality</h2>" + qualityTable(report["fit"], report["scan"]);
-  page += "<h2>Devices</h2><table><tr><th>id</th><th>kind</th><th>frames</th><th>retries</th><th>state</th></tr>";
+  page +=
+      "<h2>Devices</h2><table><tr><th>id</th><th>kind</th><th>frames</th><th>retries</th><th>state</th></tr>";
   for (const json& d : report["devices"])
-    page += "<tr><td>" + html(d.value("id", "")) + "</td><td>" + html(d.value("kind", "")) + "</td><td class=num>" +
-            std::to_string(d.value("frames", 0)) + "</td><td class=num>" + std::to_string(d.value("retries", 0)) +
-            "</td><td>" + (d.value("failed", false) ? "failed: " + html(d.value("error", "")) : std::string("ok")) +
+    page += "<tr><td>" + html(d.value("id", "")) + "</td><td>" + html(d.value("kind", "")) +
+            "</td><td class=num>" + std::to_string(d.value("frames", 0)) + "</td><td class=num>" +
+            std::to_string(d.value("retries", 0)) + "</td><td>" +
+            (d.value("failed", false) ? "failed: " + html(d.value("error", "")) : std::string("ok")) +
             "</td></tr>";
   page += "</table><h2>Stages</h2><table><tr><th>stage</th><th>seconds</th><th>peak memory</th></tr>";
   for (const json& s : report["stages"])
-    page += "<tr><td>" + html(s["stage"].get<std::string>()) + "</td><td class=num>" + number(s["seconds"], 2) +
-            "</td><td class=num>" + std::to_string(s["peak_rss_bytes"].get<std::int64_t>() >> 20) + " MiB</td></tr>";
+    page += "<tr><td>" + html(s["stage"].get<std::string>()) + "</td><td class=num>" +
+            number(s["seconds"], 2) + "</td><td class=num>" +
+            std::to_string(s["peak_rss_bytes"].get<std::int64_t>() >> 20) + " MiB</td></tr>";
   page += "</table><h2>3D viewer</h2>";
   auto viewer = embeddedViewer(avatar, l.texture());
   if (viewer) {

@@ -14,7 +14,8 @@ namespace station {
 inline constexpr const char* kReportSchema = "station-report/1";
 
 // Builds report.json from stages/*.json and the session index, then report.html (when report.html is on).
-Status writeReport(const StageContext& context, const exporter::AvatarExport& avatar, const nlohmann::json& files);
+Status writeReport(const StageContext& context, const exporter::AvatarExport& avatar,
+                   const nlohmann::json& files);
 
 // The report as JSON (what report.json holds), from a session folder's stage summaries.
 Result<nlohmann::json> buildReportJson(const StageContext& context, const nlohmann::json& files);

@@ -8,15 +8,21 @@
 namespace station {
 
 nlohmann::json SurfaceDistances::toJson(double tolerance) const {
-  return {{"points", points},         {"mean_mm", mean * 1000}, {"rms_mm", rms * 1000},
-          {"p95_mm", p95 * 1000},     {"max_mm", max * 1000},   {"tolerance_mm", tolerance * 1000},
+  return {{"points", points},
+          {"mean_mm", mean * 1000},
+          {"rms_mm", rms * 1000},
+          {"p95_mm", p95 * 1000},
+          {"max_mm", max * 1000},
+          {"tolerance_mm", tolerance * 1000},
           {"within_tolerance", withinTolerance}};
 }
 
-Result<SurfaceDistances> surfaceDistances(const Mesh& from, const Mesh& to, double tolerance, double maxDistance) {
+Result<SurfaceDistances> surfaceDistances(const Mesh& from, const Mesh& to, double tolerance,
+                                          double maxDistance) {
   STATION_ASSIGN_OR_RETURN(const RayCaster caster, RayCaster::build(to));
   std::vector<Eigen::Vector3f> points(from.positions.size());
-  for (std::size_t i = 0; i < points.size(); ++i) points[i] = from.positions[i].cast<float>();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    points[i] = from.positions[i].cast<float>();
   std::vector<ClosestPoint> closest(points.size());
   caster.closestPoints(points, static_cast<float>(maxDistance), closest);
   std::vector<double> d(points.size());

@@ -10,7 +10,7 @@
 namespace station {
 
 struct SurfaceDistances {
-  std::size_t points = 0;  // vertices measured
+  std::size_t points = 0;                      // vertices measured
   double mean = 0, rms = 0, p95 = 0, max = 0;  // metres
   double withinTolerance = 0;                  // share of the vertices closer than the tolerance
   nlohmann::json toJson(double tolerance) const;

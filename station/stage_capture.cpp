@@ -29,12 +29,14 @@ Result<json> runCaptureStage(const StageContext& context) {
     const fs::path dir = context.layout.dir / "recordings";
     for (auto& s : sources.ranges) {
       const std::string id = s->info().id;
-      STATION_ASSIGN_OR_RETURN(auto recorded, RecordingSource<RangeSource>::create(std::move(s), dir / (id + ".rec")));
+      STATION_ASSIGN_OR_RETURN(auto recorded,
+                               RecordingSource<RangeSource>::create(std::move(s), dir / (id + ".rec")));
       s = std::move(recorded);
     }
     for (auto& s : sources.photos) {
       const std::string id = s->info().id;
-      STATION_ASSIGN_OR_RETURN(auto recorded, RecordingSource<PhotoSource>::create(std::move(s), dir / (id + ".rec")));
+      STATION_ASSIGN_OR_RETURN(auto recorded,
+                               RecordingSource<PhotoSource>::create(std::move(s), dir / (id + ".rec")));
       s = std::move(recorded);
     }
   }
@@ -46,27 +48,31 @@ Result<json> runCaptureStage(const StageContext& context) {
     for (const acquisition::RawDevice& d : *stored)
       if (!d.failed) skip.push_back(d.info.id);
   }
-  if (!skip.empty()) context.note("capture", "kept " + std::to_string(skip.size()) + " devices captured earlier");
+  if (!skip.empty())
+    context.note("capture", "kept " + std::to_string(skip.size()) + " devices captured earlier");
 
-  const double expected = static_cast<double>(sources.ranges.size() * plan.framesPerHead +
-                                              sources.photos.size() * (plan.plateFrames + plan.photosPerCamera));
+  const double expected =
+      static_cast<double>(sources.ranges.size() * plan.framesPerHead +
+                          sources.photos.size() * (plan.plateFrames + plan.photosPerCamera));
   std::mutex mutex;
   std::map<std::string, int> done;
   auto events = [&](const acquisition::CaptureEvent& e) {
     std::lock_guard lock(mutex);
     done[e.device] = e.done;
     double total = 0;
-    for (const auto& [id, n] : done) total += n;
+    for (const auto& [id, n] : done)
+      total += n;
     if (!e.message.empty() && e.message != "done") {
       context.progress.event({"warning", "capture", e.device, total, expected, e.device + ": " + e.message});
     } else {
       context.progress.event({"progress", "capture", e.device, total, expected, ""});
     }
   };
-  STATION_ASSIGN_OR_RETURN(const acquisition::CaptureOutcome outcome,
-                           acquisition::runCapture(config, sources, plan, context.layout.raw(), skip, events,
-                                                   context.cancel));
-  for (const std::string& w : outcome.warnings) context.warn("capture", w);
+  STATION_ASSIGN_OR_RETURN(
+      const acquisition::CaptureOutcome outcome,
+      acquisition::runCapture(config, sources, plan, context.layout.raw(), skip, events, context.cancel));
+  for (const std::string& w : outcome.warnings)
+    context.warn("capture", w);
 
   json calibration = json::object();
   json devices = json::array();

@@ -27,18 +27,28 @@ std::vector<Rgb8> provenanceColours(const avatar::FittedBody& fitted) {
   std::vector<Rgb8> out(fitted.provenance.size());
   for (std::size_t v = 0; v < out.size(); ++v) {
     switch (fitted.provenance[v]) {
-      case avatar::Provenance::kScan: out[v] = Rgb8(60, 180, 75); break;
-      case avatar::Provenance::kBlended: out[v] = Rgb8(230, 200, 40); break;
-      case avatar::Provenance::kPhoto: out[v] = Rgb8(70, 110, 220); break;
-      case avatar::Provenance::kFeature: out[v] = Rgb8(200, 60, 200); break;
-      case avatar::Provenance::kGeneric: out[v] = Rgb8(160, 160, 160); break;
+      case avatar::Provenance::kScan:
+        out[v] = Rgb8(60, 180, 75);
+        break;
+      case avatar::Provenance::kBlended:
+        out[v] = Rgb8(230, 200, 40);
+        break;
+      case avatar::Provenance::kPhoto:
+        out[v] = Rgb8(70, 110, 220);
+        break;
+      case avatar::Provenance::kFeature:
+        out[v] = Rgb8(200, 60, 200);
+        break;
+      case avatar::Provenance::kGeneric:
+        out[v] = Rgb8(160, 160, 160);
+        break;
     }
   }
   return out;
 }
 
-Status writePreviews(const StageContext& context, const body::GenericBody& generic, const avatar::FittedBody& fitted,
-                     const ImageRgb8* texture, json& files) {
+Status writePreviews(const StageContext& context, const body::GenericBody& generic,
+                     const avatar::FittedBody& fitted, const ImageRgb8* texture, json& files) {
   const Config& config = context.config.config;
   const int w = static_cast<int>(config.getInt("report.render_width"));
   const int h = static_cast<int>(config.getInt("report.render_height"));
@@ -80,13 +90,16 @@ Status writePreviews(const StageContext& context, const body::GenericBody& gener
       if (d.info.kind != DeviceKind::kPhoto || d.failed) continue;
       const acquisition::RawFrameEntry *plate = nullptr, *shot = nullptr;
       for (const acquisition::RawFrameEntry& f : d.frames) {
-        if (!f.plate) shot = &f;
-        else if (!plate) plate = &f;
+        if (!f.plate)
+          shot = &f;
+        else if (!plate)
+          plate = &f;
       }
       if (!shot || !plate) continue;
       STATION_ASSIGN_OR_RETURN(const ImageRgb8 photo, acquisition::readRawPhoto(d, *shot));
       STATION_ASSIGN_OR_RETURN(const ImageRgb8 plateImage, acquisition::readRawPhoto(d, *plate));
-      STATION_ASSIGN_OR_RETURN(const ImageRgb8 pair, besidePhoto(captured, d.calibration.camera, photo, plateImage, texture));
+      STATION_ASSIGN_OR_RETURN(const ImageRgb8 pair,
+                               besidePhoto(captured, d.calibration.camera, photo, plateImage, texture));
       const std::string name = "preview/beside_" + d.info.id + ".png";
       STATION_TRY(writePng(l.dir / name, pair));
       beside.push_back({{"view", d.info.id}, {"file", name}});
@@ -111,7 +124,8 @@ Result<json> runExportStage(const StageContext& context) {
   std::string motionSpec = config.getString("export.motion");
   if (motionSpec != "builtin" && fs::path(motionSpec).is_relative())
     motionSpec = (context.config.baseDir / motionSpec).string();
-  STATION_ASSIGN_OR_RETURN(const animation::Motion motion, loadExportMotion(motionSpec, config.getDouble("export.fps")));
+  STATION_ASSIGN_OR_RETURN(const animation::Motion motion,
+                           loadExportMotion(motionSpec, config.getDouble("export.fps")));
 
   exporter::AvatarExport avatar;
   avatar.structure = &generic;
@@ -123,16 +137,19 @@ Result<json> runExportStage(const StageContext& context) {
   avatar.info = {{"session", context.sessionId}, {"generator", "station " STATION_VERSION}};
   json files = json::object();
   using Clock = std::chrono::steady_clock;
-  auto ms = [](Clock::time_point since) { return std::chrono::duration<double, std::milli>(Clock::now() - since).count(); };
+  auto ms = [](Clock::time_point since) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+  };
   const auto exportStart = Clock::now();
   for (const std::string& format : config.getStringList("export.formats")) {
     const fs::path path = l.body() / ("avatar." + format);
-    Status written = format == "wrl"   ? exporter::writeWrl(path, avatar)
-                     : format == "x3d" ? exporter::writeX3d(path, avatar)
-                     : format == "glb" ? exporter::writeGlb(path, avatar)
-                                       : Status(Error(ErrorCode::kInvalidArgument,
-                                                      "export.formats: unknown format '" + format +
-                                                          "' (allowed: wrl, x3d, glb)"));
+    Status written =
+        format == "wrl"   ? exporter::writeWrl(path, avatar)
+        : format == "x3d" ? exporter::writeX3d(path, avatar)
+        : format == "glb"
+            ? exporter::writeGlb(path, avatar)
+            : Status(Error(ErrorCode::kInvalidArgument,
+                           "export.formats: unknown format '" + format + "' (allowed: wrl, x3d, glb)"));
     STATION_TRY(written);
     files[format] = "body/avatar." + format;
   }

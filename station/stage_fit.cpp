@@ -37,14 +37,17 @@ Result<std::vector<photo::PhotoView>> photoViews(const StageContext& context) {
     const acquisition::RawFrameEntry* plate = nullptr;
     const acquisition::RawFrameEntry* shot = nullptr;
     for (const acquisition::RawFrameEntry& f : d.frames) {
-      if (!f.plate) shot = &f;  // the last photo
-      else if (!plate) plate = &f;  // the first plate
+      if (!f.plate)
+        shot = &f;  // the last photo
+      else if (!plate)
+        plate = &f;  // the first plate
     }
     if (!shot) continue;
     if (!plate) {
       return Error(ErrorCode::kInvalidArgument,
-                   "camera " + d.info.id + " has no empty-booth plate: photo-cloning needs one "
-                   "(set capture.plate_frames to 1 or more and capture again)");
+                   "camera " + d.info.id +
+                       " has no empty-booth plate: photo-cloning needs one "
+                       "(set capture.plate_frames to 1 or more and capture again)");
     }
     photo::PhotoView v;
     v.name = d.info.id;
@@ -66,7 +69,8 @@ Result<std::vector<photo::PhotoView>> photoViews(const StageContext& context) {
 Result<std::optional<photo::Features>> operatorFeatures(const StageContext& context) {
   if (!fs::exists(context.layout.features())) return std::optional<photo::Features>();
   STATION_ASSIGN_OR_RETURN(const std::string text, readFile(context.layout.features()));
-  STATION_ASSIGN_OR_RETURN(photo::Features all, photo::featuresFromJson(text, context.layout.features().string()));
+  STATION_ASSIGN_OR_RETURN(photo::Features all,
+                           photo::featuresFromJson(text, context.layout.features().string()));
   photo::Features edited;
   std::size_t count = 0;
   for (const photo::ViewFeatures& v : all.views) {
@@ -81,7 +85,9 @@ Result<std::optional<photo::Features>> operatorFeatures(const StageContext& cont
   return std::optional<photo::Features>(std::move(edited));
 }
 
-json parse(const std::string& text) { return json::parse(text); }
+json parse(const std::string& text) {
+  return json::parse(text);
+}
 
 // Avatar against the truth (simulated sessions): surface distances both ways and joint centres.
 Result<json> truthScore(const StageContext& context, const Mesh& avatar, const avatar::FittedBody& fitted) {
@@ -125,10 +131,12 @@ Result<json> runFitStage(const StageContext& context) {
   STATION_ASSIGN_OR_RETURN(const std::vector<photo::PhotoView> views, photoViews(context));
   STATION_ASSIGN_OR_RETURN(const photo::PhotoOptions photoOptions, photo::photoOptionsFromConfig(config));
   STATION_ASSIGN_OR_RETURN(const std::optional<photo::Features> edited, operatorFeatures(context));
-  context.progress.event({"progress", "fit", "", 0, 4, "photo-cloning from " + std::to_string(views.size()) + " photos"});
+  context.progress.event(
+      {"progress", "fit", "", 0, 4, "photo-cloning from " + std::to_string(views.size()) + " photos"});
   STATION_ASSIGN_OR_RETURN(photo::PhotoCloneResult clone,
                            photo::photoClone(generic, views, photoOptions, edited ? &*edited : nullptr));
-  for (const std::string& w : clone.warnings) context.warn("fit", w);
+  for (const std::string& w : clone.warnings)
+    context.warn("fit", w);
   STATION_TRY(writeFileAtomic(context.layout.features(), photo::featuresToJson(clone.features)));
   if (!clone.texture.empty()) STATION_TRY(writePng(context.layout.texture(), clone.texture));
   {
@@ -137,7 +145,8 @@ Result<json> runFitStage(const StageContext& context) {
   }
   json silhouettes = json::array();
   for (const photo::ViewSilhouette& s : clone.silhouettes)
-    silhouettes.push_back({{"view", s.view}, {"confidence", s.confidence}, {"area_fraction", s.areaFraction}});
+    silhouettes.push_back(
+        {{"view", s.view}, {"confidence", s.confidence}, {"area_fraction", s.areaFraction}});
   summary["photo"] = {{"views", views.size()},
                       {"silhouettes", silhouettes},
                       {"operator_points", edited.has_value()},
@@ -146,14 +155,17 @@ Result<json> runFitStage(const StageContext& context) {
   avatar::FittedBody fitted = std::move(clone.body);
 
   // 2. Refinement onto the scan, 3. post-processing.
-  STATION_ASSIGN_OR_RETURN(const refine::RefineOptions refineOptions, refine::refineOptionsFromConfig(config));
+  STATION_ASSIGN_OR_RETURN(const refine::RefineOptions refineOptions,
+                           refine::refineOptionsFromConfig(config));
   std::optional<acquisition::Scan> scan;
   if (refineOptions.enabled && fs::exists(context.layout.scan())) {
     STATION_ASSIGN_OR_RETURN(scan, acquisition::readScan(context.layout.scan()));
     context.progress.event({"progress", "fit", "", 1, 4, "refining onto the scan"});
-    STATION_ASSIGN_OR_RETURN(const refine::RefineReport refined,
-                             refine::refineToScan(generic, scan->mesh, scan->confidence, refineOptions, fitted));
-    for (const std::string& w : refined.warnings) context.warn("fit", w);
+    STATION_ASSIGN_OR_RETURN(
+        const refine::RefineReport refined,
+        refine::refineToScan(generic, scan->mesh, scan->confidence, refineOptions, fitted));
+    for (const std::string& w : refined.warnings)
+      context.warn("fit", w);
     summary["refine"] = parse(refine::refineReportJson(refined));
   } else {
     summary["refine"] = {{"skipped", refineOptions.enabled ? "no scan (photo-only session)"
@@ -176,7 +188,8 @@ Result<json> runFitStage(const StageContext& context) {
 
   // Provenance shares.
   std::array<std::size_t, 5> counts{};
-  for (avatar::Provenance p : fitted.provenance) ++counts[static_cast<std::size_t>(p)];
+  for (avatar::Provenance p : fitted.provenance)
+    ++counts[static_cast<std::size_t>(p)];
   json shares = json::object();
   for (std::size_t k = 0; k < counts.size(); ++k)
     shares[avatar::provenanceName(static_cast<avatar::Provenance>(k))] =

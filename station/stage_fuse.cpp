@@ -18,7 +18,8 @@ namespace {
 
 json scanSummary(const acquisition::Scan& scan) {
   double confidence = 0;
-  for (float c : scan.confidence) confidence += c;
+  for (float c : scan.confidence)
+    confidence += c;
   return {{"vertices", scan.mesh.vertexCount()},
           {"triangles", scan.mesh.triangleCount()},
           {"mean_confidence", scan.confidence.empty() ? 0.0 : confidence / scan.confidence.size()}};
@@ -44,7 +45,8 @@ Result<json> runFuseStage(const StageContext& context) {
   if (!importPath.empty()) {
     fs::path path(importPath);
     if (path.is_relative()) path = context.config.baseDir / path;
-    STATION_ASSIGN_OR_RETURN(const acquisition::ImportOptions options, acquisition::importOptionsFromConfig(config));
+    STATION_ASSIGN_OR_RETURN(const acquisition::ImportOptions options,
+                             acquisition::importOptionsFromConfig(config));
     context.note("fuse", "importing " + path.string());
     STATION_ASSIGN_OR_RETURN(scan, acquisition::importScan(path, options));
     summary["source"] = "import";
@@ -70,8 +72,10 @@ Result<json> runFuseStage(const StageContext& context) {
       fs::remove(context.layout.scan(), ec);
       return json{{"source", "none"}, {"message", "photo-only session, no scan"}};
     }
-    for (std::size_t i = 0; i < views.size(); ++i) views[i].depth = &images[i];
-    STATION_ASSIGN_OR_RETURN(const acquisition::FusionOptions options, acquisition::fusionOptionsFromConfig(config));
+    for (std::size_t i = 0; i < views.size(); ++i)
+      views[i].depth = &images[i];
+    STATION_ASSIGN_OR_RETURN(const acquisition::FusionOptions options,
+                             acquisition::fusionOptionsFromConfig(config));
     context.progress.event({"progress", "fuse", "", 0, 1, std::to_string(views.size()) + " depth frames"});
     STATION_ASSIGN_OR_RETURN(scan, acquisition::fuseRange(views, options));
     summary["source"] = "fusion";

@@ -7,6 +7,7 @@
 #include "sim/rig.h"
 #include "sim/sim_config.h"
 #include "sim/sources.h"
+#include "station/embedded_config.h"
 #include "station/stage_config.h"
 
 namespace station {
@@ -54,7 +55,8 @@ Result<std::string> simDevices(const Config& config, const fs::path& baseDir, st
   const std::int64_t plates = config.getInt("capture.plate_frames");
   for (const sim::PhotoCamera& p : rig.photos) {
     add("{id: " + p.name + ", driver: sim, kind: photo, width: " + std::to_string(p.camera.width) +
-        ", height: " + std::to_string(p.camera.height) + ", sim: {plate_frames: " + std::to_string(plates) + "}}");
+        ", height: " + std::to_string(p.camera.height) + ", sim: {plate_frames: " + std::to_string(plates) +
+        "}}");
   }
   return yaml + "]";
 }
@@ -66,8 +68,8 @@ const ConfigSchema& stationSchema() {
   return schema;
 }
 
-Result<StationConfig> parseStationConfig(const std::string& text, const std::string& name, const fs::path& baseDir,
-                                         const std::vector<std::string>& overrides) {
+Result<StationConfig> parseStationConfig(const std::string& text, const std::string& name,
+                                         const fs::path& baseDir, const std::vector<std::string>& overrides) {
   STATION_ASSIGN_OR_RETURN(Config config, Config::parse(text, name, stationSchema(), overrides));
   StationConfig out{std::move(config), {}, baseDir, {}};
   if (out.config.size("capture.devices") == 0 && out.config.has("sim")) {
@@ -85,13 +87,19 @@ Result<StationConfig> parseStationConfig(const std::string& text, const std::str
 Result<StationConfig> loadStationConfig(const fs::path& path, const std::vector<std::string>& overrides) {
   auto text = readFile(path);
   if (!text) {
-    return Error(ErrorCode::kNotFound, "cannot read config " + path.string() + ": " + text.error().toString() +
-                                           " (the examples are in config/)");
+    return Error(ErrorCode::kNotFound, "cannot read config " + path.string() + ": " +
+                                           text.error().toString() + " (the examples are in config/)");
   }
   STATION_ASSIGN_OR_RETURN(StationConfig out,
                            parseStationConfig(*text, path.string(), path.parent_path(), overrides));
   out.path = path;
   return out;
+}
+
+Result<StationConfig> loadStationConfigOrDemo(const fs::path& path,
+                                              const std::vector<std::string>& overrides) {
+  if (!path.empty()) return loadStationConfig(path, overrides);
+  return parseStationConfig(embeddedDemoConfig(), "demo.yaml (embedded)", ".", overrides);
 }
 
 }  // namespace station

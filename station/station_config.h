@@ -18,8 +18,8 @@ const ConfigSchema& stationSchema();
 // A loaded config and where it came from.
 struct StationConfig {
   Config config;
-  std::filesystem::path path;     // the file it was read from ("" for the embedded demo)
-  std::filesystem::path baseDir;  // relative paths in it are taken from here
+  std::filesystem::path path;      // the file it was read from ("" for the embedded demo)
+  std::filesystem::path baseDir;   // relative paths in it are taken from here
   std::vector<std::string> notes;  // what was filled in (e.g. "12 sim devices from the rig")
 };
 
@@ -31,5 +31,9 @@ Result<StationConfig> loadStationConfig(const std::filesystem::path& path,
 Result<StationConfig> parseStationConfig(const std::string& text, const std::string& name,
                                          const std::filesystem::path& baseDir,
                                          const std::vector<std::string>& overrides = {});
+
+// loadStationConfig, or the embedded demo config (config/demo.yaml) when path is empty.
+Result<StationConfig> loadStationConfigOrDemo(const std::filesystem::path& path,
+                                              const std::vector<std::string>& overrides = {});
 
 }  // namespace station

@@ -27,14 +27,16 @@ std::string scriptSafe(std::string text) {
 
 }  // namespace
 
-Result<std::string> embeddedViewer(const exporter::AvatarExport& avatar, const std::filesystem::path& texturePng) {
+Result<std::string> embeddedViewer(const exporter::AvatarExport& avatar,
+                                   const std::filesystem::path& texturePng) {
   const std::filesystem::path dir = xiteDir();
   auto core = readFile(dir / "x_ite.min.js");
   auto hanim = readFile(dir / "assets" / "components" / "HAnimComponent.min.js");
   auto css = readFile(dir / "x_ite.css");
   if (!core || !hanim || !css) {
-    return Error(ErrorCode::kNotFound, "3D viewer left out: X_ITE is not installed in " + dir.string() +
-                                           " (run `make deps`, or set STATION_XITE_DIR to X_ITE's dist folder)");
+    return Error(ErrorCode::kNotFound,
+                 "3D viewer left out: X_ITE is not installed in " + dir.string() +
+                     " (run `make deps`, or set STATION_XITE_DIR to X_ITE's dist folder)");
   }
   exporter::SceneExportOptions options;
   if (avatar.texture) {
@@ -63,21 +65,31 @@ Result<std::string> embeddedViewer(const exporter::AvatarExport& avatar, const s
       "document.location.href})});(() => {const set = Element.prototype.setAttribute;"
       "Element.prototype.setAttribute = function (name, value) {"
       "if (name === 'integrity' && this.tagName === 'LINK') return;"
-      "if (name === 'href' && String(value).endsWith('/x_ite.css')) value = 'data:text/css;base64," + base64(style) +
+      "if (name === 'href' && String(value).endsWith('/x_ite.css')) value = 'data:text/css;base64," +
+      base64(style) +
       "';return set.call(this, name, value); };"
-      "const map = {imports: {}};for (const [name, url] of [" + imports + "]) {"
-      "for (const suffix of ['.js', '.min.js']) map.imports[new URL('assets/components/' + name + 'Component' + "
+      "const map = {imports: {}};for (const [name, url] of [" +
+      imports +
+      "]) {"
+      "for (const suffix of ['.js', '.min.js']) map.imports[new URL('assets/components/' + name + "
+      "'Component' + "
       "suffix, document.location.href).href] = url; }"
       "const s = document.createElement('script'); s.type = 'importmap'; s.textContent = JSON.stringify(map);"
       "document.head.appendChild(s);})();</script>";
-  return shim + "<script>" + scriptSafe(*core) + "</script><script>delete document.currentScript;</script><script type=\"text/plain\" id=\"avatar-x3d\">" + base64(x3d) +
-         "</script><x3d-canvas id=\"avatar-canvas\" splashScreen=\"false\" contextMenu=\"false\"></x3d-canvas>"
+  return shim + "<script>" + scriptSafe(*core) +
+         "</script><script>delete document.currentScript;</script><script type=\"text/plain\" "
+         "id=\"avatar-x3d\">" +
+         base64(x3d) +
+         "</script><x3d-canvas id=\"avatar-canvas\" splashScreen=\"false\" "
+         "contextMenu=\"false\"></x3d-canvas>"
          "<p id=\"viewer-state\">loading the avatar…</p><script>(async () => {"
          "const state = document.getElementById('viewer-state');"
          "try { const browser = X3D.getBrowser(document.getElementById('avatar-canvas'));"
-         "const bytes = Uint8Array.from(atob(document.getElementById('avatar-x3d').textContent), (c) => c.charCodeAt(0));"
+         "const bytes = Uint8Array.from(atob(document.getElementById('avatar-x3d').textContent), (c) => "
+         "c.charCodeAt(0));"
          "const scene = await browser.createX3DFromString(new TextDecoder().decode(bytes));"
-         "await browser.replaceWorld(scene); state.textContent = 'the avatar plays its motion (drag to turn)';"
+         "await browser.replaceWorld(scene); state.textContent = 'the avatar plays its motion (drag to "
+         "turn)';"
          "state.dataset.loaded = 'true'; } catch (e) { state.textContent = 'viewer error: ' + e; }"
          "})();</script>";
 }

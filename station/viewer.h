@@ -17,7 +17,8 @@ std::string xiteDir();
 
 // An HTML fragment (scripts + <x3d-canvas>) that shows and animates the avatar; texturePng (may not exist)
 // is inlined as the texture. Error (with what to do) when X_ITE is not installed.
-Result<std::string> embeddedViewer(const exporter::AvatarExport& avatar, const std::filesystem::path& texturePng);
+Result<std::string> embeddedViewer(const exporter::AvatarExport& avatar,
+                                   const std::filesystem::path& texturePng);
 
 // A whole page around an embedded viewer fragment (viewer.html: just the avatar, self-contained too).
 std::string standaloneViewerPage(const std::string& fragment);

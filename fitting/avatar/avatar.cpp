@@ -11,11 +11,16 @@ namespace station::avatar {
 
 const char* provenanceName(Provenance provenance) {
   switch (provenance) {
-    case Provenance::kGeneric: return "generic";
-    case Provenance::kPhoto: return "photo";
-    case Provenance::kScan: return "scan";
-    case Provenance::kBlended: return "blended";
-    case Provenance::kFeature: return "feature";
+    case Provenance::kGeneric:
+      return "generic";
+    case Provenance::kPhoto:
+      return "photo";
+    case Provenance::kScan:
+      return "scan";
+    case Provenance::kBlended:
+      return "blended";
+    case Provenance::kFeature:
+      return "feature";
   }
   return "unknown";
 }
@@ -45,11 +50,13 @@ std::vector<animation::SkinInfluence> skinInfluences(const body::GenericBody& bo
 
 namespace {
 
-bool finite(const Vec3& p) { return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()); }
+bool finite(const Vec3& p) {
+  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+}
 
 Error fieldError(const std::string& what) {
-  return Error(ErrorCode::kInternal, "fitted body: " + what +
-                                          " (a bug in the fitting stage that produced it; please report it)");
+  return Error(ErrorCode::kInternal,
+               "fitted body: " + what + " (a bug in the fitting stage that produced it; please report it)");
 }
 
 }  // namespace
@@ -58,11 +65,11 @@ Status checkFitted(const body::GenericBody& body, const FittedBody& fitted) {
   const std::size_t n = body.skin.positions.size();
   const std::size_t joints = body.jointCentres.size();
   if (fitted.restPositions.size() != n)
-    return fieldError("restPositions has " + std::to_string(fitted.restPositions.size()) + " entries, the generic body has " +
-                      std::to_string(n) + " vertices");
+    return fieldError("restPositions has " + std::to_string(fitted.restPositions.size()) +
+                      " entries, the generic body has " + std::to_string(n) + " vertices");
   if (fitted.restJointCentres.size() != joints)
-    return fieldError("restJointCentres has " + std::to_string(fitted.restJointCentres.size()) + " entries, expected " +
-                      std::to_string(joints));
+    return fieldError("restJointCentres has " + std::to_string(fitted.restJointCentres.size()) +
+                      " entries, expected " + std::to_string(joints));
   if (fitted.pose.rotations.size() != joints)
     return fieldError("pose has " + std::to_string(fitted.pose.rotations.size()) + " rotations, expected " +
                       std::to_string(joints));
@@ -70,12 +77,14 @@ Status checkFitted(const body::GenericBody& body, const FittedBody& fitted) {
     return fieldError("provenance has " + std::to_string(fitted.provenance.size()) + " entries, expected " +
                       std::to_string(n));
   if (!fitted.scanDistance.empty() && fitted.scanDistance.size() != n)
-    return fieldError("scanDistance has " + std::to_string(fitted.scanDistance.size()) + " entries, expected " +
-                      std::to_string(n));
+    return fieldError("scanDistance has " + std::to_string(fitted.scanDistance.size()) +
+                      " entries, expected " + std::to_string(n));
   for (std::size_t v = 0; v < n; ++v)
-    if (!finite(fitted.restPositions[v])) return fieldError("rest position of vertex " + std::to_string(v) + " is not finite");
+    if (!finite(fitted.restPositions[v]))
+      return fieldError("rest position of vertex " + std::to_string(v) + " is not finite");
   for (std::size_t j = 0; j < joints; ++j) {
-    if (!finite(fitted.restJointCentres[j])) return fieldError("centre of joint " + std::to_string(j) + " is not finite");
+    if (!finite(fitted.restJointCentres[j]))
+      return fieldError("centre of joint " + std::to_string(j) + " is not finite");
     const Eigen::Quaterniond& q = fitted.pose.rotations[j];
     if (!std::isfinite(q.norm()) || std::abs(q.norm() - 1.0) > 1e-6)
       return fieldError("rotation of joint " + std::to_string(j) + " is not a unit quaternion");
@@ -111,7 +120,8 @@ Result<Mesh> captureMesh(const body::GenericBody& body, const FittedBody& fitted
   mesh.triangles = body.skin.triangles;
   mesh.uvs = body.skin.uvs;
   mesh.triangleGroup = body.triangleSegment;
-  for (const hanim::JointDef& j : hanim::joints()) mesh.groupNames.emplace_back(j.segment);
+  for (const hanim::JointDef& j : hanim::joints())
+    mesh.groupNames.emplace_back(j.segment);
   mesh.normals = computeVertexNormals(mesh);
   return mesh;
 }

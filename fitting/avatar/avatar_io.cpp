@@ -40,34 +40,43 @@ Result<std::vector<Vec3>> pointsFrom(const json& j, const std::string& field, st
 
 std::string fittedToJson(const FittedBody& fitted) {
   json rotations = json::array();
-  for (const Eigen::Quaterniond& q : fitted.pose.rotations) rotations.push_back({q.w(), q.x(), q.y(), q.z()});
+  for (const Eigen::Quaterniond& q : fitted.pose.rotations)
+    rotations.push_back({q.w(), q.x(), q.y(), q.z()});
   json provenance = json::array();
-  for (Provenance p : fitted.provenance) provenance.push_back(static_cast<int>(p));
+  for (Provenance p : fitted.provenance)
+    provenance.push_back(static_cast<int>(p));
   json distances = json::array();
-  for (float d : fitted.scanDistance) distances.push_back(std::isfinite(d) ? json(d) : json(nullptr));
+  for (float d : fitted.scanDistance)
+    distances.push_back(std::isfinite(d) ? json(d) : json(nullptr));
   const json j = {{"format", "station fitted body"},
                   {"generic_body_version", body::kGenericBodyVersion},
                   {"units", "m"},
                   {"rest_positions", points(fitted.restPositions)},
                   {"rest_joint_centres", points(fitted.restJointCentres)},
-                  {"pose", {{"rotations_wxyz", rotations}, {"root_translation", {fitted.pose.rootTranslation.x(), fitted.pose.rootTranslation.y(), fitted.pose.rootTranslation.z()}}}},
+                  {"pose",
+                   {{"rotations_wxyz", rotations},
+                    {"root_translation",
+                     {fitted.pose.rootTranslation.x(), fitted.pose.rootTranslation.y(),
+                      fitted.pose.rootTranslation.z()}}}},
                   {"provenance", provenance},
                   {"scan_distance", distances}};
   return j.dump() + "\n";
 }
 
-Result<FittedBody> fittedFromJson(const std::string& text, const std::string& name, const body::GenericBody& body) {
+Result<FittedBody> fittedFromJson(const std::string& text, const std::string& name,
+                                  const body::GenericBody& body) {
   try {
     const json j = json::parse(text);
     const int version = j.at("generic_body_version").get<int>();
     if (version != body::kGenericBodyVersion) {
-      return Error(ErrorCode::kUnsupported, name + ": fitted on generic body version " + std::to_string(version) +
-                                                ", this station has version " +
+      return Error(ErrorCode::kUnsupported, name + ": fitted on generic body version " +
+                                                std::to_string(version) + ", this station has version " +
                                                 std::to_string(body::kGenericBodyVersion) +
                                                 " (re-fit the session with `station fit ID`)");
     }
     FittedBody f;
-    STATION_ASSIGN_OR_RETURN(f.restPositions, pointsFrom(j, "rest_positions", body.skin.positions.size(), name));
+    STATION_ASSIGN_OR_RETURN(f.restPositions,
+                             pointsFrom(j, "rest_positions", body.skin.positions.size(), name));
     STATION_ASSIGN_OR_RETURN(f.restJointCentres,
                              pointsFrom(j, "rest_joint_centres", body.jointCentres.size(), name));
     for (const json& q : j.at("pose").at("rotations_wxyz"))

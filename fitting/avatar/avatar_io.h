@@ -13,7 +13,8 @@ namespace station::avatar {
 // The JSON text of a fitted body (metres; quaternions as [w, x, y, z]).
 std::string fittedToJson(const FittedBody& fitted);
 // Parses fit.json and checks it against the structure (sizes, version); errors name the file and field.
-Result<FittedBody> fittedFromJson(const std::string& text, const std::string& name, const body::GenericBody& body);
+Result<FittedBody> fittedFromJson(const std::string& text, const std::string& name,
+                                  const body::GenericBody& body);
 
 // Atomic write / read of fit.json.
 Status writeFitted(const std::filesystem::path& path, const FittedBody& fitted);

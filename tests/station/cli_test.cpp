@@ -5,21 +5,15 @@
 #include "core/fs.h"
 #include "station/app.h"
 #include "station/exit_codes.h"
+#include "tests/station/cli_run.h"
 #include "tests/support/test_data.h"
 
 namespace station {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
+using testing::CliRun;
 CliRun run(std::vector<std::string> args) {
-  args.insert(args.begin(), "station");
-  std::ostringstream out, err;
-  const int code = runStation(args, out, err);
-  return {code, out.str(), err.str()};
+  return testing::runCli(std::move(args));
 }
 
 TEST(StationCli, HelpAndVersion) {

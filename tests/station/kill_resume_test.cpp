@@ -31,7 +31,8 @@ pid_t spawnStation(const std::vector<std::string>& args) {
   std::vector<std::string> all = {STATION_BINARY};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
+  for (std::string& a : all)
+    argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -51,7 +52,9 @@ int waitExit(pid_t pid) {
 }
 
 // Runs to the end; exit code.
-int runStation(const std::vector<std::string>& args) { return waitExit(spawnStation(args)); }
+int runStation(const std::vector<std::string>& args) {
+  return waitExit(spawnStation(args));
+}
 
 // Starts, waits `delay`, kills -9 (if still running); true when it was killed.
 bool killAfter(const std::vector<std::string>& args, std::chrono::milliseconds delay) {
@@ -67,7 +70,9 @@ bool killAfter(const std::vector<std::string>& args, std::chrono::milliseconds d
   return true;
 }
 
-std::string config() { return std::string(STATION_SOURCE_DIR) + "/tests/data/station/small-booth.yaml"; }
+std::string config() {
+  return std::string(STATION_SOURCE_DIR) + "/tests/data/station/small-booth.yaml";
+}
 
 // The rest shape of the fitted body (fit.json), flat.
 std::vector<double> restShape(const fs::path& session) {
@@ -83,7 +88,8 @@ TEST(KillResume, KilledRunsResumeToTheSameAvatar) {
 
   // The uninterrupted reference.
   const auto start = Clock::now();
-  ASSERT_EQ(runStation({"run", config(), "--sessions", (root / "reference").string(), "--events", "quiet"}), 0);
+  ASSERT_EQ(runStation({"run", config(), "--sessions", (root / "reference").string(), "--events", "quiet"}),
+            0);
   const auto reference = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
   auto refStore = acquisition::SessionStore::open(root / "reference");
   ASSERT_TRUE(refStore);
@@ -107,8 +113,9 @@ TEST(KillResume, KilledRunsResumeToTheSameAvatar) {
     const std::string id = (*list)[0].id;
     // Every other trial, kill the first resume too.
     if (trial % 2 == 1) {
-      resumedKills += killAfter({"resume", id, "--sessions", sessions.string(), "--events", "quiet"},
-                                std::chrono::milliseconds(static_cast<int>(when(rng) * reference.count() / 2)));
+      resumedKills +=
+          killAfter({"resume", id, "--sessions", sessions.string(), "--events", "quiet"},
+                    std::chrono::milliseconds(static_cast<int>(when(rng) * reference.count() / 2)));
     }
     ASSERT_EQ(runStation({"resume", id, "--sessions", sessions.string(), "--events", "quiet"}), 0)
         << "trial " << trial << " after " << delay.count() << " ms";
@@ -118,7 +125,8 @@ TEST(KillResume, KilledRunsResumeToTheSameAvatar) {
     const std::vector<double> got = restShape(record->dir);
     ASSERT_EQ(got.size(), expected.size()) << "trial " << trial;
     double worst = 0;
-    for (std::size_t i = 0; i < got.size(); ++i) worst = std::max(worst, std::abs(got[i] - expected[i]));
+    for (std::size_t i = 0; i < got.size(); ++i)
+      worst = std::max(worst, std::abs(got[i] - expected[i]));
     EXPECT_LT(worst, 1e-6) << "trial " << trial << ": resumed avatar differs from the uninterrupted one";
     EXPECT_TRUE(fs::exists(record->dir / "report.html"));
     ++compared;

@@ -16,6 +16,7 @@
 #include "station/app.h"
 #include "station/exit_codes.h"
 #include "station/station_config.h"
+#include "tests/station/cli_run.h"
 
 namespace station {
 namespace {
@@ -23,19 +24,14 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
+using testing::CliRun;
 CliRun run(std::vector<std::string> args) {
-  args.insert(args.begin(), "station");
-  std::ostringstream out, err;
-  const int code = runStation(args, out, err);
-  return {code, out.str(), err.str()};
+  return testing::runCli(std::move(args));
 }
 
-std::string smallBooth() { return std::string(STATION_SOURCE_DIR) + "/tests/data/station/small-booth.yaml"; }
+std::string smallBooth() {
+  return std::string(STATION_SOURCE_DIR) + "/tests/data/station/small-booth.yaml";
+}
 
 std::string sessionId(const std::string& out) {
   std::smatch m;
@@ -113,7 +109,8 @@ void checkSessionsListShowExportDelete(const Session& s) {
   EXPECT_EQ(show.code, kExitOk);
   EXPECT_NE(show.out.find("stage    fit"), std::string::npos) << show.out;
   const fs::path out = freshDir("export");
-  CliRun exported = run({"sessions", "export", s.id, "--out", out.string(), "--sessions", s.sessions.string()});
+  CliRun exported =
+      run({"sessions", "export", s.id, "--out", out.string(), "--sessions", s.sessions.string()});
   EXPECT_EQ(exported.code, kExitOk) << exported.err;
   EXPECT_TRUE(fs::exists(out / "avatar.glb"));
   EXPECT_TRUE(fs::exists(out / "report.html"));
@@ -208,7 +205,8 @@ TEST(StationDevices, ReportsHealthAndADeadDevice) {
 TEST(StationRun, ABrokenSimBodyIsAClearErrorAndNoCrash) {
   const fs::path dir = freshDir("broken_body");
   ASSERT_TRUE(writeFileAtomic(dir / "bad.yaml", "sim:\n  body:\n    source: file\n    path: nowhere.obj\n"));
-  CliRun r = run({"run", (dir / "bad.yaml").string(), "--sessions", (dir / "sessions").string(), "--events", "quiet"});
+  CliRun r = run(
+      {"run", (dir / "bad.yaml").string(), "--sessions", (dir / "sessions").string(), "--events", "quiet"});
   EXPECT_NE(r.code, kExitOk);
   EXPECT_NE(r.err.find("nowhere.obj"), std::string::npos) << r.err;
 }
@@ -226,13 +224,15 @@ TEST(ConfigReadme, DocumentsEveryKey) {
   std::vector<std::string> missing;
   for (const ConfigKey& key : stationSchema().keys())
     if (readme->find("`" + key.path + "`") == std::string::npos) missing.push_back(key.path);
-  EXPECT_TRUE(missing.empty()) << missing.size() << " keys not in config/README.md (run tools/gen-config-readme.sh), first: "
+  EXPECT_TRUE(missing.empty()) << missing.size()
+                               << " keys not in config/README.md (run tools/gen-config-readme.sh), first: "
                                << (missing.empty() ? "" : missing.front());
 }
 
 // Every example config is valid, except the lab template whose hardware drivers are not in this build.
 TEST(ConfigExamples, AreValidOrSayWhichDriverIsMissing) {
-  for (const char* name : {"demo.yaml", "sim-booth.yaml", "scan-import.yaml", "replay.yaml", "sim-preview.yaml"}) {
+  for (const char* name :
+       {"demo.yaml", "sim-booth.yaml", "scan-import.yaml", "replay.yaml", "sim-preview.yaml"}) {
     auto c = loadStationConfig(std::string(STATION_SOURCE_DIR) + "/config/" + name);
     EXPECT_TRUE(c) << name << ": " << c.error().toString();
   }

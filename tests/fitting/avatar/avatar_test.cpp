@@ -51,7 +51,8 @@ TEST(Avatar, PosedThenUnposedIsTheRestShape) {
   auto rest = restFromCapture(b, fitted, *capture);
   ASSERT_TRUE(rest) << rest.error().toString();
   double worst = 0;
-  for (std::size_t v = 0; v < rest->size(); ++v) worst = std::max(worst, ((*rest)[v] - b.skin.positions[v]).norm());
+  for (std::size_t v = 0; v < rest->size(); ++v)
+    worst = std::max(worst, ((*rest)[v] - b.skin.positions[v]).norm());
   EXPECT_LT(worst, 1e-9);
 }
 
@@ -94,7 +95,8 @@ TEST(AvatarIo, FitJsonRoundTripsExactlyAndRefusesOtherBodies) {
   ASSERT_TRUE(back) << back.error().toString();
   EXPECT_EQ(back->restPositions, fitted.restPositions);
   EXPECT_EQ(back->restJointCentres, fitted.restJointCentres);
-  EXPECT_TRUE(back->pose.rotations[jointIndex("l_knee")].isApprox(fitted.pose.rotations[jointIndex("l_knee")], 0));
+  EXPECT_TRUE(
+      back->pose.rotations[jointIndex("l_knee")].isApprox(fitted.pose.rotations[jointIndex("l_knee")], 0));
   EXPECT_EQ(back->pose.rootTranslation, fitted.pose.rootTranslation);
   EXPECT_EQ(back->provenance[7], Provenance::kScan);
   EXPECT_FLOAT_EQ(back->scanDistance[7], 0.0025f);
