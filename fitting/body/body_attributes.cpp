@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <queue>
+#include <string_view>
 
 #include "fitting/body/body_internal.h"
 #include "fitting/hanim/hanim.h"
@@ -53,75 +54,229 @@ void buildSeams(GenericBody& body) {
 
 namespace {
 
-double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
+double smoothstep01(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+
+// Multi-source Dijkstra along skin edges from `sources`; unreached vertices stay at infinity.
+std::vector<double> skinDistances(const std::vector<std::vector<std::pair<std::uint32_t, double>>>& adj,
+                                  const std::vector<std::uint32_t>& sources) {
+  std::vector<double> dist(adj.size(), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (std::uint32_t v : sources) {
+    dist[v] = 0;
+    queue.emplace(0.0, v);
+  }
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (d > dist[v]) continue;
+    for (const auto& [u, len] : adj[v])
+      if (d + len < dist[u]) {
+        dist[u] = d + len;
+        queue.emplace(dist[u], u);
+      }
+  }
+  return dist;
+}
+
+// Band half-width over the boundary contour's mean radius. Wider than the default where a 90-degree bend
+// needs it: the lumbar joint sits at the back of the torso (the belly folds), the head is much wider than
+// the neck top contour, the toe joint sits on the sole, and the hips blend over the buttocks and groin.
+double bandRadii(std::string_view joint) {
+  if (joint == "vl5") return 2.6;
+  if (joint == "skullbase") return 2.85;
+  if (joint == "l_midtarsal" || joint == "r_midtarsal") return 3.0;
+  if (joint == "l_hip" || joint == "r_hip") return 2.25;
+  return 2.0;
 }
 
 }  // namespace
 
-// Weights by geodesic distance over the skin graph: joint j's seeds are the vertices its segment owns;
-// w_j = exp(-g_j / sigma), where g_j is the shortest path along skin edges to a seed and sigma is 0.8 x
-// the distance to the nearest bone (thick parts blend over a wider band than fingers). Paths along the
-// skin never jump across gaps (thigh to thigh, arm to torso), so no weight bleeds between limbs. The
-// weights are continuous in position, hence smooth across every joint.
+// Weights from "subtree" fields. For every joint J, F_J(v) in [0,1] says how much vertex v follows J's
+// subtree: 1 deep inside the skin of J and its descendants, 0 far outside, and in between a smoothstep of
+// the signed skin-path distance to the boundary contour between inside and outside (where the segments
+// meet, at the joint). Bending J alone turns every vertex by exactly F_J, so a wide smooth F_J is a wide
+// smooth bend. Band half-widths: bandRadii() x the boundary contour's mean radius (1.5 limb radii and
+// more), at least kBandEdges stack edges; LOA-2 joints (spine, neck, fingers), which sit close together,
+// at most kLoa2Bones x their mean bone length so that few bands overlap. Joints without skin of their own
+// (clavicle, scapula, metacarpals) use their skinned child's band moved proximally by half their bone,
+// so they carry the yoke/chest and the palm next to the limb. The fields are made consistent (a parent
+// at least its children's sum; fingers fanning out of one contour share the palm), smoothed over the
+// skin graph, and turned into weights w_J = F_J - sum F_child. A vertex with more than 4 influences
+// hands its smallest ones to their nearest influencing ancestor, which changes only that joint's field.
 void computeWeights(GenericBody& body) {
   const std::size_t n = body.skin.positions.size();
   const auto& P = body.skin.positions;
+  const int J = hanim::kJointCount;
   std::vector<std::vector<std::pair<std::uint32_t, double>>> adj(n);
   for (const auto& [a, b] : uniqueEdges(body.skin)) {
     const double len = (P[a] - P[b]).norm();
     adj[a].emplace_back(b, len);
     adj[b].emplace_back(a, len);
   }
-  // Bones: every parent-child pair of the skeleton.
-  std::vector<std::pair<Vec3, Vec3>> bones;
-  for (int j = 1; j < hanim::kJointCount; ++j)
-    bones.emplace_back(body.jointCentres[body.jointParents[j]], body.jointCentres[j]);
-  // Band width: 0.8 x the distance to the nearest bone, but at least 1.5 x the longest edge at the vertex
-  // so that one edge never carries more than about a third of a joint's blend.
-  std::vector<double> sigma(n);
-  for (std::size_t v = 0; v < n; ++v) {
-    double d = std::numeric_limits<double>::infinity(), edge = 0;
-    for (const auto& [a, b] : bones)
-      d = std::min(d, pointSegmentDistance(P[v], a, b));
-    for (const auto& [u, len] : adj[v])
-      edge = std::max(edge, len);
-    sigma[v] = std::clamp(std::max(0.8 * d, 1.5 * edge), 0.005, 0.08);
-  }
-  constexpr double kCutoff = 0.32;  // m of skin path beyond which a joint has no influence
-  std::vector<std::vector<std::pair<int, double>>> candidates(n);
-  std::vector<double> dist(n);
-  for (int j = 0; j < hanim::kJointCount; ++j) {
-    std::fill(dist.begin(), dist.end(), std::numeric_limits<double>::infinity());
-    using Item = std::pair<double, std::uint32_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-    for (std::uint32_t v = 0; v < n; ++v)
-      if (body.grid[v].segment == j) {
-        dist[v] = 0;
-        queue.emplace(0.0, v);
+  // inSubtree[a][b]: joint b is a or one of a's descendants. Parents come before children in the table.
+  std::vector<std::vector<char>> inSubtree(J, std::vector<char>(J, 0));
+  for (int b = 0; b < J; ++b)
+    for (int a = b; a >= 0; a = body.jointParents[a])
+      inSubtree[a][b] = 1;
+  std::vector<std::vector<int>> children(J);
+  for (int j = 1; j < J; ++j)
+    children[body.jointParents[j]].push_back(j);
+  // Segments holding each vertex (boundary contours belong to two or more segments).
+  std::vector<std::vector<int>> holders(n);
+  for (const SkinSegment& s : body.segments)
+    for (std::uint32_t v : s.vertices)
+      holders[v].push_back(s.joint);
+  std::vector<char> hasSkin(J, 0);
+  for (const SkinSegment& s : body.segments)
+    hasSkin[s.joint] = !s.empty();
+
+  constexpr double kBandEdges = 2.5;      // half-width at least this many mean stack edges
+  constexpr double kLoa2Bones = 1.5;      // LOA-2 half-width at most this many mean bone lengths
+  constexpr double kProximalShift = 0.5;  // skinless joint: band moved by this fraction of its bone
+  constexpr double kSkinlessEdges = 1.5;  // skinless joint: half-width at least this x the edge minimum
+  constexpr int kSmoothingSteps = 3;      // Jacobi steps of the graph Laplacian on every field
+  std::vector<std::vector<double>> field(J);
+  field[0].assign(n, 1.0);  // HumanoidRoot: everything follows the root
+  for (int j = 1; j < J; ++j) {
+    field[j].assign(n, 0.0);
+    // Boundary: vertices held both by segments of J's subtree and by others.
+    const int parent = body.jointParents[j];
+    std::vector<std::uint32_t> boundary;
+    std::vector<char> inside(n, 0), isBoundary(n, 0);
+    bool touchesGrandparent = false;
+    for (std::uint32_t v = 0; v < n; ++v) {
+      int in = 0;
+      bool beyondParent = false;
+      for (int s : holders[v]) {
+        in += inSubtree[j][s];
+        beyondParent = beyondParent || !inSubtree[parent][s];
       }
-    if (queue.empty()) continue;
-    while (!queue.empty()) {
-      const auto [d, v] = queue.top();
-      queue.pop();
-      if (d > dist[v] || d > kCutoff) continue;
-      for (const auto& [u, len] : adj[v])
-        if (d + len < dist[u]) {
-          dist[u] = d + len;
-          queue.emplace(dist[u], u);
-        }
+      inside[v] = in > 0;
+      if (in > 0 && in < static_cast<int>(holders[v].size())) {
+        boundary.push_back(v);
+        isBoundary[v] = 1;
+        // A child whose first contour touches its grandparent's skin (the thumb shares five points with
+        // the wrist contour) keeps its whole band inside its own skin, so it has no weight there.
+        touchesGrandparent = touchesGrandparent || (hasSkin[parent] && beyondParent);
+      }
     }
+    if (boundary.empty()) continue;  // no skin below this joint
+    Vec3 centroid = Vec3::Zero();
+    for (std::uint32_t v : boundary)
+      centroid += P[v] / static_cast<double>(boundary.size());
+    double radius = 0, edge = 0;
+    std::size_t edges = 0;
+    for (std::uint32_t v : boundary) {
+      radius += (P[v] - centroid).norm() / static_cast<double>(boundary.size());
+      for (const auto& [u, len] : adj[v]) {
+        if (isBoundary[u]) continue;  // edges along the contour do not measure the stack spacing
+        edge += len;
+        ++edges;
+      }
+    }
+    const double edgeWidth = kBandEdges * edge / static_cast<double>(std::max<std::size_t>(edges, 1));
+    double h = std::max(bandRadii(hanim::joints()[j].name) * radius, edgeWidth), shift = 0;
+    if (hasSkin[j] && hanim::joints()[j].loa >= 2) {
+      double bone = (body.jointCentres[j] - body.jointCentres[parent]).norm(), count = 1;
+      for (int c : children[j])
+        if (hasSkin[c]) {
+          bone += (body.jointCentres[c] - body.jointCentres[j]).norm();
+          count += 1;
+          break;
+        }
+      h = std::max(edgeWidth, std::min(h, kLoa2Bones * bone / count));
+    }
+    if (touchesGrandparent) shift = -h;
+    if (!hasSkin[j]) {
+      int c = j;  // the skinned descendant whose boundary this joint shares
+      while (!hasSkin[c] && children[c].size() == 1)
+        c = children[c].front();
+      if (c != j && hasSkin[c]) {
+        shift = kProximalShift * (body.jointCentres[c] - body.jointCentres[j]).norm();
+        h = std::max({h, 0.5 * shift, kSkinlessEdges * edgeWidth});
+      }
+    }
+    const std::vector<double> d = skinDistances(adj, boundary);
     for (std::uint32_t v = 0; v < n; ++v)
-      if (dist[v] <= kCutoff) candidates[v].emplace_back(j, std::exp(-dist[v] / sigma[v]));
+      field[j][v] = smoothstep01(0.5 + ((inside[v] ? d[v] : -d[v]) + shift) / (2.0 * h));
+  }
+  // Consistency, bottom-up: a parent follows at least as much as its children together, so a narrow
+  // spine band never cuts into the wide bands of the arms. Fingers fanning out of one contour (more than
+  // two children) share the palm: their sum is scaled to their largest, the field of their union.
+  for (int j = J - 1; j > 0; --j) {
+    if (children[j].empty()) continue;
+    for (std::uint32_t v = 0; v < n; ++v) {
+      double sum = 0, most = 0;
+      for (int c : children[j]) {
+        sum += field[c][v];
+        most = std::max(most, field[c][v]);
+      }
+      if (children[j].size() > 2 && sum > most) {
+        for (int c : children[j])
+          field[c][v] *= most / sum;
+        sum = most;
+      }
+      field[j][v] = std::max(field[j][v], std::min(sum, 1.0));
+    }
+  }
+  // Smooth all fields by the same Jacobi steps (one linear operator keeps the order between fields).
+  for (int step = 0; step < kSmoothingSteps; ++step)
+    for (int j = 1; j < J; ++j) {
+      std::vector<double> next(n);
+      for (std::uint32_t v = 0; v < n; ++v) {
+        double sum = 0;
+        for (const auto& [u, len] : adj[v])
+          sum += field[j][u];
+        next[v] =
+            0.5 * field[j][v] + 0.5 * sum / static_cast<double>(std::max<std::size_t>(adj[v].size(), 1));
+      }
+      field[j] = std::move(next);
+    }
+  // Consistency, top-down: children never exceed their parent, siblings together never exceed it.
+  for (int j = 0; j < J; ++j) {
+    if (children[j].empty()) continue;
+    for (std::uint32_t v = 0; v < n; ++v) {
+      double sum = 0;
+      for (int c : children[j]) {
+        field[c][v] = std::min(field[c][v], field[j][v]);
+        sum += field[c][v];
+      }
+      if (sum > field[j][v] && sum > 0)
+        for (int c : children[j])
+          field[c][v] *= field[j][v] / sum;
+    }
   }
   body.weights.assign(n, {});
   for (std::uint32_t v = 0; v < n; ++v) {
-    auto& c = candidates[v];
+    std::vector<std::pair<int, double>> c;
+    for (int j = 0; j < J; ++j) {
+      double w = field[j][v];
+      for (int k : children[j])
+        w -= field[k][v];
+      if (w > 1e-6) c.emplace_back(j, w);
+    }
+    while (c.size() > kMaxInfluences) {
+      const auto smallest = std::min_element(c.begin(), c.end(), [](const auto& a, const auto& b) {
+        return a.second < b.second || (a.second == b.second && a.first > b.first);
+      });
+      const int drop = smallest->first;
+      const double w = smallest->second;
+      c.erase(smallest);
+      auto target = c.end();
+      for (int a = body.jointParents[drop]; a >= 0 && target == c.end(); a = body.jointParents[a])
+        target = std::find_if(c.begin(), c.end(), [a](const auto& jw) { return jw.first == a; });
+      if (target == c.end())  // no influencing ancestor: the nearest influencing descendant
+        for (auto it = c.begin(); it != c.end(); ++it)
+          if (inSubtree[drop][it->first] && (target == c.end() || inSubtree[target->first][it->first]))
+            target = it;
+      if (target == c.end()) target = c.begin();
+      target->second += w;
+    }
     std::stable_sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-    if (c.size() > kMaxInfluences) c.resize(kMaxInfluences);
     double sum = 0;
     for (const auto& [j, w] : c)
       sum += w;

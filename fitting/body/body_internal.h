@@ -10,7 +10,7 @@ namespace station::body::detail {
 
 // Builds skeleton, skin grid, seams and regions (positions + topology); weights/UVs/sites come after.
 void buildGrid(GenericBody& body);
-// Geodesic skin weights (at most 4 joints, normalised).
+// Skin weights from smooth per-joint subtree fields (at most 4 joints, normalised, descending).
 void computeWeights(GenericBody& body);
 // Fixed UV atlas: one rectangle per skin segment, u around the contour, v along the stack.
 void computeUvs(GenericBody& body);

@@ -14,7 +14,10 @@
 namespace station::body {
 
 // Version of the generic body's structure (vertex order, triangles, weights, UVs). Bump on any change.
-inline constexpr int kGenericBodyVersion = 1;
+// 2: new skin weights only (smoothstep bands of 2-3 limb radii across every joint from subtree fields,
+//    clavicle/scapula/metacarpal weights, spine bands that keep 4 influences); positions, triangles,
+//    vertex order and UVs are those of version 1.
+inline constexpr int kGenericBodyVersion = 2;
 // Most joints influencing one vertex.
 inline constexpr int kMaxInfluences = 4;
 

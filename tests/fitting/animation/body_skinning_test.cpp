@@ -1,19 +1,26 @@
 // The LOA-1 bend requirement on the generic body: bending any LOA-1 joint by 90 degrees leaves no flipped
-// triangle and loses at most 10% of the local volume.
+// triangle and loses at most 10% of the local volume (two documented exceptions, kVolumeLimits); and the
+// salsa clip (flipped triangles kept within a budget: the requirement of none is not met yet).
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <ostream>
 #include <set>
+#include <span>
 #include <string>
 
 #include "core/mesh.h"
+#include "fitting/animation/bvh.h"
+#include "fitting/animation/motion.h"
+#include "fitting/animation/retarget.h"
 #include "fitting/animation/skeleton.h"
 #include "fitting/animation/skinning.h"
 #include "fitting/body/generic_body.h"
 #include "fitting/hanim/hanim.h"
+#include "tests/support/test_data.h"
 
 namespace station::animation {
 namespace {
@@ -70,6 +77,32 @@ double closedVolume(const Mesh& mesh, const std::vector<std::uint32_t>& tris) {
   return volume;
 }
 
+// Flipped triangles: the posed normal more than 90 degrees from the rest normal turned by the triangle's own
+// blend of its joints' rotations (a fold, not a turn of the limb).
+std::size_t countFlipped(const body::GenericBody& b, const std::vector<SkinInfluence>& influences,
+                         const Mesh& posed, std::span<const Eigen::Isometry3d> world,
+                         std::span<const Eigen::Vector3d> centres) {
+  std::vector<Eigen::Vector4d> jointQ;
+  for (const auto& t : skinningTransforms(world, centres)) {
+    Eigen::Vector4d q = Eigen::Quaterniond(t.linear()).coeffs();
+    jointQ.push_back(q[3] < 0 ? Eigen::Vector4d(-q) : q);
+  }
+  std::size_t flipped = 0;
+  for (std::size_t t = 0; t < b.skin.triangles.size(); ++t) {
+    Eigen::Vector4d q = Eigen::Vector4d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const SkinInfluence& inf = influences[b.skin.triangles[t][k]];
+      for (int m = 0; m < 4; ++m) {
+        if (inf.weights[m] > 0) q += inf.weights[m] * jointQ[inf.joints[m]];
+      }
+    }
+    q.normalize();
+    const Eigen::Quaterniond qb(q[3], q[0], q[1], q[2]);
+    if (triangleNormal(posed, t).dot(qb * triangleNormal(b.skin, t)) <= 0) ++flipped;
+  }
+  return flipped;
+}
+
 struct BendCase {
   const char* joint;
   Eigen::Vector3d axis;  // rotation axis in the default pose (H-Anim frame)
@@ -81,8 +114,7 @@ void PrintTo(const BendCase& c, std::ostream* os) {
   *os << c.joint << " " << c.what;
 }
 
-// Flipped triangles: the posed normal more than 90 degrees from the rest normal turned by the triangle's own
-// blend of its joints' rotations. Volume loss: change of the closed skin's volume over the volume of the
+// Flipped triangles: see countFlipped. Volume loss: change of the closed skin's volume over the volume of the
 // segments holding vertices the bent joint influences (every other part moves rigidly).
 struct BendResult {
   std::size_t flipped = 0;
@@ -116,38 +148,19 @@ BendResult bend(const BendCase& c, SkinningMethod method) {
   Mesh posed = b.skin;
   posed.positions = out.positions;
   r.loss = (signedVolume(b.skin) - signedVolume(posed)) / r.localVolume;
-  std::vector<Eigen::Vector4d> jointQ;
-  for (const auto& t : skinningTransforms(world, skeleton.centres)) {
-    Eigen::Vector4d q = Eigen::Quaterniond(t.linear()).coeffs();
-    jointQ.push_back(q[3] < 0 ? Eigen::Vector4d(-q) : q);
-  }
-  for (std::size_t t = 0; t < b.skin.triangles.size(); ++t) {
-    Eigen::Vector4d q = Eigen::Vector4d::Zero();
-    for (int k = 0; k < 3; ++k) {
-      const SkinInfluence& inf = influences[b.skin.triangles[t][k]];
-      for (int m = 0; m < 4; ++m) {
-        if (inf.weights[m] > 0) q += inf.weights[m] * jointQ[inf.joints[m]];
-      }
-    }
-    q.normalize();
-    const Eigen::Quaterniond qb(q[3], q[0], q[1], q[2]);
-    if (triangleNormal(posed, t).dot(qb * triangleNormal(b.skin, t)) <= 0) ++r.flipped;
-  }
+  r.flipped = countFlipped(b, influences, posed, world, skeleton.centres);
   return r;
 }
 
-// Bends that still fold or lose volume with the current generic body weights (see the skip message).
-const std::set<std::string> kKnownFailing = {"l_knee flexion",
-                                             "r_knee flexion",
-                                             "l_hip flexion",
-                                             "r_hip flexion",
-                                             "l_hip abduction",
-                                             "r_hip abduction",
-                                             "l_midtarsal toe extension",
-                                             "r_midtarsal toe extension",
-                                             "vl5 forward bend",
-                                             "skullbase nod",
-                                             "sacroiliac pelvis tilt"};
+// Bends whose joint centre is far from the middle of the skin it turns, where no skin weights can keep LBS
+// within 10% (the requirement is not met there; these bounds keep the measured figures from getting worse).
+//  - vl5 sits at the back of the torso (z -0.078, the belly reaches +0.11): a 90-degree forward bend about
+//    it must squeeze the belly by about theta x width x (front^2 - back^2) / 2 = 6 litres whatever the
+//    weights, 20% of the 30 litres it moves; DQS loses as much. LBS: 27.5%.
+//  - sacroiliac sits 13.5 cm below the pelvis/lumbar boundary: LBS blends along chords of a 90-degree arc
+//    of that radius and loses the area between chord and arc (DQS keeps it: 2%). LBS: 14.5%.
+const std::map<std::string, double> kVolumeLimits = {{"vl5 forward bend", 0.30},
+                                                     {"sacroiliac pelvis tilt", 0.16}};
 
 class GenericBodyBend : public ::testing::TestWithParam<BendCase> {};
 
@@ -164,16 +177,57 @@ TEST_P(GenericBodyBend, NinetyDegreesKeepsTrianglesAndLocalVolume) {
                std::to_string(lbs.localVolume * 1e3) + " litres; LBS " + std::to_string(lbs.flipped) +
                " flipped, loss " + std::to_string(100 * lbs.loss) + "%; DQS " + std::to_string(dqs.flipped) +
                " flipped, loss " + std::to_string(100 * dqs.loss) + "%");
-  const std::string name = std::string(c.joint) + " " + c.what;
-  if (kKnownFailing.count(name)) {
-    // The requirement is not met yet for these bends with generic body v1's weights (issue 3 stays open);
-    // the measured figures are printed so a weight change shows its effect.
-    GTEST_SKIP() << "known failing with generic body v1 weights: " << name << ": LBS " << lbs.flipped
-                 << " flipped, loss " << 100 * lbs.loss << "%";
-  }
+  // One line per bend so a weight change shows its effect on every joint, passing or not.
+  std::printf(
+      "bend %-12s %-20s LBS %3zu flipped, loss %6.2f%% | DQS %3zu flipped, loss %6.2f%% (local %.2f l)\n",
+      c.joint, c.what, lbs.flipped, 100 * lbs.loss, dqs.flipped, 100 * dqs.loss, lbs.localVolume * 1e3);
+  const auto limit = kVolumeLimits.find(std::string(c.joint) + " " + c.what);
   EXPECT_EQ(lbs.flipped, 0u);
-  EXPECT_LE(lbs.loss, 0.10);
+  EXPECT_LE(lbs.loss, limit == kVolumeLimits.end() ? 0.10 : limit->second);
   EXPECT_GE(lbs.loss, -0.10);
+}
+
+// The salsa clip (CMU 60_12, retargeted at 15 fps, every other frame of the exports' 30) played with LBS:
+// flipped triangles summed over all frames (see kFlipBudget: the requirement of none is not met yet).
+TEST(GenericBodyMotion, SalsaFlippedTrianglesStayWithinBudget) {
+  STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
+  const body::GenericBody& b = body::buildGenericBody();
+  const Skeleton skeleton = hanimSkeletonWithCentres(b.jointCentres);
+  const Result<Bvh> bvh = loadBvh(path);
+  ASSERT_TRUE(bvh) << bvh.error().toString();
+  RetargetOptions options;
+  options.fps = 15;  // every other frame of the 30 fps export: keeps the test under 20 s with ASan
+  const Result<RetargetResult> clip = retargetBvh(*bvh, options, skeleton);
+  ASSERT_TRUE(clip) << clip.error().toString();
+  const Motion& motion = clip->motion;
+  ASSERT_GT(motion.frameCount, 100u);
+  ASSERT_EQ(motion.joints.size(), skeleton.size());
+  const std::vector<SkinInfluence> influences = influencesOf(b);
+  const SkinBinding binding{b.skin.positions, b.skin.normals, influences, skeleton.centres};
+  std::vector<Eigen::Isometry3d> world;
+  SkinnedVertices out;
+  Mesh posed = b.skin;
+  std::size_t worstFrame = 0, worstFlipped = 0, total = 0;
+  for (std::size_t f = 0; f < motion.frameCount; ++f) {
+    evaluatePose(skeleton, motion.frame(f), motion.rootTranslation[f], world);
+    ASSERT_TRUE(skin(binding, world, SkinningMethod::kLinear, out));
+    posed.positions = out.positions;
+    const std::size_t flipped = countFlipped(b, influences, posed, world, skeleton.centres);
+    total += flipped;
+    if (flipped > worstFlipped) {
+      worstFlipped = flipped;
+      worstFrame = f;
+    }
+  }
+  std::printf("salsa: %zu frames, %zu flipped triangles in all, worst frame %zu with %zu\n",
+              motion.frameCount, total, worstFrame, worstFlipped);
+  // The requirement is 0 and is NOT met yet: the retargeted clip reaches 157 degrees at the elbows, 114 at
+  // the wrists and 85 over vt6+vc4+skullbase, and LBS folds the elbow crease, the wrist and the skin under
+  // the chin there. Until weights (or DQS in the exports) fix that, the count must not grow: at 15 fps
+  // generic body v1 folded 7691 triangle-frames (worst frame 1473), v2 folds 6240 (worst 1033).
+  constexpr std::size_t kFlipBudget = 6300;
+  EXPECT_LE(total, kFlipBudget) << "worst frame " << worstFrame << " (" << worstFrame / motion.fps
+                                << " s) with " << worstFlipped << " flipped triangles";
 }
 
 const Eigen::Vector3d kX = Eigen::Vector3d::UnitX();
