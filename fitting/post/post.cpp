@@ -1,0 +1,134 @@
+// postProcess: seams, contours, shoulder and joint correction in order, with a report.
+#include "fitting/post/post.h"
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+#include "fitting/hanim/hanim.h"
+#include "fitting/post/post_internal.h"
+#include "fitting/refine/scan_index.h"
+
+namespace station::post {
+
+double seamGap(const body::GenericBody& generic, std::span<const Vec3> positions, std::size_t* mismatches) {
+  double gap = 0;
+  std::size_t bad = 0;
+  for (const body::SeamPair& s : generic.seams) {
+    const std::uint32_t a = generic.segments[s.segmentA].vertices[s.localA];
+    const std::uint32_t b = generic.segments[s.segmentB].vertices[s.localB];
+    if (a != s.vertex || b != s.vertex) ++bad;
+    if (a < positions.size() && b < positions.size())
+      gap = std::max(gap, (positions[a] - positions[b]).norm());
+  }
+  if (mismatches != nullptr) *mismatches = bad;
+  return gap;
+}
+
+Result<PostReport> postProcess(const body::GenericBody& generic, const Mesh* scan,
+                               avatar::FittedBody& fitted) {
+  return postProcess(generic, scan, PostOptions{}, fitted);
+}
+
+Result<PostReport> postProcess(const body::GenericBody& generic, const Mesh* scan, const PostOptions& options,
+                               avatar::FittedBody& fitted) {
+  const auto start = std::chrono::steady_clock::now();
+  STATION_TRY(avatar::checkFitted(generic, fitted));
+  PostReport report;
+  STATION_ASSIGN_OR_RETURN(std::vector<Vec3> capture, avatar::capturePositions(generic, fitted));
+  report.seamPairs = generic.seams.size();
+  if (options.reorderContours) {
+    detail::reorderContours(generic, capture, report);
+  } else {
+    report.contoursCrossingAfter = countCrossingContours(generic, capture);
+  }
+  if (scan != nullptr && options.projectContours) {
+    STATION_ASSIGN_OR_RETURN(const refine::ScanIndex index, refine::buildScanIndex(*scan, {}));
+    STATION_TRY(detail::projectContours(generic, index, options, fitted.provenance, capture, report));
+  }
+  if (options.shoulderSpline) detail::shoulderSpline(generic, options, capture, report);
+  // No step may fold the skin: where a triangle (in the default pose) turned against the generic body's
+  // orientation while it did not before post-processing, its corners and their neighbours go back where
+  // they were; if folds remain after a few passes every vertex goes back.
+  {
+    STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> before, avatar::capturePositions(generic, fitted));
+    const auto nb = refine::vertexNeighbours(before.size(), generic.skin.triangles);
+    auto folds = [&](const std::vector<Vec3>& cap, std::vector<std::uint8_t>& folded) -> Result<std::size_t> {
+      STATION_ASSIGN_OR_RETURN(std::vector<Vec3> restNow, avatar::restFromCapture(generic, fitted, cap));
+      Mesh m;
+      m.positions = std::move(restNow);
+      m.triangles = generic.skin.triangles;
+      folded.assign(m.triangles.size(), 0);
+      std::size_t count = 0;
+      for (std::size_t t = 0; t < m.triangles.size(); ++t)
+        if (triangleNormal(m, t).dot(triangleNormal(generic.skin, t)) < 0) folded[t] = 1, ++count;
+      return count;
+    };
+    std::vector<std::uint8_t> foldedBefore, foldedNow;
+    STATION_ASSIGN_OR_RETURN(const std::size_t initial, folds(before, foldedBefore));
+    (void)initial;
+    for (int pass = 0;; ++pass) {
+      STATION_ASSIGN_OR_RETURN(const std::size_t count, folds(capture, foldedNow));
+      std::size_t fresh = 0;
+      for (std::size_t t = 0; t < foldedNow.size(); ++t) {
+        if (!foldedNow[t] || foldedBefore[t]) continue;
+        ++fresh;
+        for (int k = 0; k < 3; ++k) {
+          const std::uint32_t v = generic.skin.triangles[t][k];
+          capture[v] = before[v];
+          for (std::uint32_t u : nb[v])
+            capture[u] = before[u];
+        }
+      }
+      (void)count;
+      report.foldsUndone += fresh;
+      if (fresh == 0) break;
+      if (pass == 6) {
+        capture = before;
+        report.warnings.push_back("post-processing folded the skin; contour/shoulder changes were undone");
+        break;
+      }
+    }
+  }
+  STATION_ASSIGN_OR_RETURN(std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, capture));
+  fitted.restPositions = std::move(rest);
+  if (options.correctJoints) {
+    for (const char* name : {"l_elbow", "r_elbow", "l_knee", "r_knee"}) {
+      const int joint = *hanim::jointIndex(name);
+      STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> centres, avatar::captureJointCentres(fitted));
+      STATION_ASSIGN_OR_RETURN(const Vec3 target, jointContourCentre(generic, fitted, joint));
+      STATION_ASSIGN_OR_RETURN(const double drift, moveJointCentre(generic, fitted, joint, target));
+      report.joints.push_back({name, (target - centres[joint]).norm()});
+      report.skinDriftMax = std::max(report.skinDriftMax, drift);
+    }
+  }
+  STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> after, avatar::capturePositions(generic, fitted));
+  report.seamGapMax = std::max(seamGap(generic, after, &report.seamMismatches),
+                               seamGap(generic, fitted.restPositions, nullptr));
+  if (report.seamGapMax > 0 || report.seamMismatches > 0)
+    report.warnings.push_back("seams are not stuck: the skin is not welded (generic body version mismatch?)");
+  if (report.contoursCrossingAfter > 0)
+    report.warnings.push_back(std::to_string(report.contoursCrossingAfter) +
+                              " contours still cross themselves after reordering");
+  report.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+std::string postReportJson(const PostReport& r) {
+  nlohmann::json j;
+  j["seams"] = {{"pairs", r.seamPairs}, {"gap_max_m", r.seamGapMax}, {"mismatches", r.seamMismatches}};
+  j["contours"] = {{"checked", r.contoursChecked},     {"crossing_before", r.contoursCrossingBefore},
+                   {"reordered", r.contoursReordered}, {"crossing_after", r.contoursCrossingAfter},
+                   {"projected", r.contoursProjected}, {"vertices_reprojected", r.verticesReprojected}};
+  j["shoulder"] = {{"vertices_moved", r.shoulderVerticesMoved}, {"max_move_m", r.shoulderMaxMove}};
+  nlohmann::json joints = nlohmann::json::array();
+  for (const auto& m : r.joints)
+    joints.push_back({{"joint", m.joint}, {"moved_m", m.moved}});
+  j["joints"] = joints;
+  j["folds_undone"] = r.foldsUndone;
+  j["skin_drift_max_m"] = r.skinDriftMax;
+  j["ms"] = r.ms;
+  j["warnings"] = r.warnings;
+  return j.dump(2);
+}
+
+}  // namespace station::post

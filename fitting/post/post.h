@@ -1,0 +1,84 @@
+#pragma once
+// Post-processing of a refined body (paper §2.3, DESIGN §7.3): seams stuck, contour points reordered to
+// the generic orientation, contours projected onto their plane and re-projected onto the scan, the
+// shoulder rebuilt with a Hermite spline where projection went wrong, and the elbow and knee joint centres
+// moved to the centre of their contour with P' = P M M'^-1 so the skin does not move.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/mesh.h"
+#include "core/result.h"
+#include "fitting/avatar/avatar.h"
+#include "fitting/body/generic_body.h"
+
+namespace station::post {
+
+// What post-processing does; defaults are what the station runs.
+struct PostOptions {
+  bool reorderContours = true;  // fix contours whose points cross themselves (angle order about centre)
+  bool projectContours = true;  // project scan contours onto their plane, then onto the scan again
+  double reprojectMaxDistance = 0.01;  // re-projection accepts scan hits up to this far along the normal (m)
+  double reprojectMaxAngleDeg = 60;    // ... and within this angle of the vertex normal (degrees)
+  bool shoulderSpline = true;          // rebuild the shoulder top with Hermite splines
+  double shoulderTolerance = 0.012;    // shoulder vertices farther than this from the spline move onto it (m)
+  bool correctJoints = true;           // elbows and knees to the centre of their contour
+};
+
+// What post-processing found and did.
+struct PostReport {
+  std::size_t seamPairs = 0;        // seam table entries checked
+  double seamGapMax = 0;            // largest distance between coincident seam vertices (m); 0 when welded
+  std::size_t seamMismatches = 0;   // seam entries naming different flat vertices (0 for the welded skin)
+  std::size_t contoursChecked = 0;  // contours tested for self-crossing
+  std::size_t contoursCrossingBefore = 0;
+  std::size_t contoursReordered = 0;  // crossing contours fixed by reordering
+  std::size_t contoursCrossingAfter = 0;
+  std::size_t contoursProjected = 0;    // contours projected onto their plane
+  std::size_t verticesReprojected = 0;  // vertices landed on the scan again after the plane projection
+  std::size_t shoulderVerticesMoved = 0;
+  double shoulderMaxMove = 0;  // m
+  struct JointMove {
+    std::string joint;  // H-Anim name
+    double moved = 0;   // distance the capture centre moved (m)
+  };
+  std::vector<JointMove> joints;  // l/r_elbow, l/r_knee
+  std::size_t foldsUndone = 0;    // triangles a step would have flipped (their corners reverted)
+  double skinDriftMax = 0;        // largest skin movement caused by the joint moves (m), ~1e-12
+  double ms = 0;                  // time taken
+  std::vector<std::string> warnings;
+};
+
+// Runs every step with default options. `scan` may be null: then contours are not re-projected (and not
+// projected onto their plane, which would pull them off the surface).
+Result<PostReport> postProcess(const body::GenericBody& generic, const Mesh* scan,
+                               avatar::FittedBody& fitted);
+// Same with explicit options.
+Result<PostReport> postProcess(const body::GenericBody& generic, const Mesh* scan, const PostOptions& options,
+                               avatar::FittedBody& fitted);
+
+// Largest distance between the two copies of every seam pair for these positions (m), and the number of
+// pairs whose local indices do not name the pair's flat vertex.
+double seamGap(const body::GenericBody& generic, std::span<const Vec3> positions,
+               std::size_t* mismatches = nullptr);
+
+// True when the closed polygon `ring`, projected onto its best-fit plane, crosses itself.
+bool contourSelfCrosses(std::span<const Vec3> ring);
+// Number of contours (over every segment) that cross themselves for these positions.
+std::size_t countCrossingContours(const body::GenericBody& generic, std::span<const Vec3> positions);
+
+// Moves a joint's capture-pose centre to `captureCentre` (world) keeping every other joint centre and the
+// whole capture skin where they are: rest centres are recomputed and rest positions re-derived by exact
+// inverse skinning (the paper's P' = P M M'^-1). Returns the largest skin movement (m).
+Result<double> moveJointCentre(const body::GenericBody& generic, avatar::FittedBody& fitted, int joint,
+                               const Vec3& captureCentre);
+
+// Mean of the capture positions of a joint's boundary contour (its segment's first contour), world frame.
+Result<Vec3> jointContourCentre(const body::GenericBody& generic, const avatar::FittedBody& fitted,
+                                int joint);
+
+// The report as JSON text.
+std::string postReportJson(const PostReport& report);
+
+}  // namespace station::post

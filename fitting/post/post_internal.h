@@ -1,0 +1,29 @@
+#pragma once
+// Steps of post-processing shared between its source files (not part of the public API).
+
+#include <vector>
+
+#include "fitting/post/post.h"
+#include "fitting/refine/scan_index.h"
+
+namespace station::post::detail {
+
+// Best-fit plane of points: centroid and unit normal (smallest principal axis).
+void fitPlane(std::span<const Vec3> points, Vec3& centroid, Vec3& normal);
+
+// Reorders the positions of crossing contours (angle order about the centroid, counter-clockwise about the
+// stack direction, starting at the first point). Updates the report's crossing/reorder counts.
+void reorderContours(const body::GenericBody& generic, std::vector<Vec3>& positions, PostReport& report);
+
+// Projects scan-provenance contour points onto their contour plane, then along the normal onto the scan;
+// a vertex whose re-projection is refused goes back where it was.
+Status projectContours(const body::GenericBody& generic, const refine::ScanIndex& scan,
+                       const PostOptions& options, const std::vector<avatar::Provenance>& provenance,
+                       std::vector<Vec3>& positions, PostReport& report);
+
+// Hermite spline over each shoulder top (mid-shoulder -> end-shoulder, tangent towards the second contour
+// of the upper arm); vertices farther than the tolerance from it move onto it.
+void shoulderSpline(const body::GenericBody& generic, const PostOptions& options,
+                    std::vector<Vec3>& positions, PostReport& report);
+
+}  // namespace station::post::detail

@@ -1,0 +1,277 @@
+// Projection of the capture skin onto the scan along vertex normals (paper §2.2.1, Fig. 4), with gates,
+// smooth blending of refused vertices and provenance.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/parallel.h"
+#include "fitting/hanim/hanim.h"
+#include "fitting/refine/stages.h"
+
+namespace station::refine {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Mesh skinMesh(const body::GenericBody& generic, const std::vector<Vec3>& positions) {
+  Mesh m;
+  m.positions = positions;
+  m.triangles = generic.skin.triangles;
+  m.normals = computeVertexNormals(m);
+  return m;
+}
+
+// Gauss-Seidel diffusion: every non-fixed vertex takes the mean displacement of its neighbours.
+void diffuse(const std::vector<std::vector<std::uint32_t>>& nb, const std::vector<std::uint8_t>& fixed,
+             int iterations, std::vector<Vec3>& d) {
+  std::vector<std::uint32_t> free;
+  for (std::size_t v = 0; v < d.size(); ++v)
+    if (!fixed[v] && !nb[v].empty()) free.push_back(static_cast<std::uint32_t>(v));
+  for (int it = 0; it < iterations; ++it) {
+    double change = 0;
+    for (std::uint32_t v : free) {
+      Vec3 sum = Vec3::Zero();
+      for (std::uint32_t n : nb[v])
+        sum += d[n];
+      const Vec3 next = sum / static_cast<double>(nb[v].size());
+      change = std::max(change, (next - d[v]).squaredNorm());
+      d[v] = next;
+    }
+    if (change < 1e-14) break;  // below 0.1 micrometre per pass
+  }
+}
+
+// Laplacian smoothing of positions along the vertex normals only (no tangential sliding, so the grid keeps
+// its place on the surface); vertices with mask 0 stay.
+void smooth(const body::GenericBody& generic, const std::vector<std::vector<std::uint32_t>>& nb,
+            const std::vector<std::uint8_t>& movable, int iterations, double weight, std::vector<Vec3>& p) {
+  for (int it = 0; it < iterations; ++it) {
+    const Mesh m = skinMesh(generic, p);
+    std::vector<Vec3> next = p;
+    for (std::size_t v = 0; v < p.size(); ++v) {
+      if (!movable[v] || nb[v].empty()) continue;
+      Vec3 sum = Vec3::Zero();
+      for (std::uint32_t n : nb[v])
+        sum += p[n];
+      const Vec3 normal = m.normals[v].cast<double>();
+      next[v] = p[v] + weight * (sum / static_cast<double>(nb[v].size()) - p[v]).dot(normal) * normal;
+    }
+    p.swap(next);
+  }
+}
+
+enum Gate : std::uint8_t { kAccepted, kNoHit, kNormal, kConfidence, kSegment, kStep, kFeatureGate };
+
+}  // namespace
+
+Result<std::vector<float>> scanDistances(const body::GenericBody& generic, const ScanIndex& scan,
+                                         const avatar::FittedBody& fitted, double maxDistance) {
+  STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> pos, avatar::capturePositions(generic, fitted));
+  const Mesh m = skinMesh(generic, pos);
+  std::vector<Vec3f> origins(pos.size());
+  for (std::size_t v = 0; v < pos.size(); ++v)
+    origins[v] = pos[v].cast<float>();
+  std::vector<Hit> hits(pos.size());
+  scan.caster.nearestAlongLines(origins, m.normals, static_cast<float>(maxDistance), hits);
+  std::vector<float> out(pos.size(), std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t v = 0; v < pos.size(); ++v)
+    if (hits[v].hit() && m.normals[v].squaredNorm() > 0) out[v] = hits[v].t;
+  return out;
+}
+
+Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const ScanIndex& scan,
+                                       const RefineOptions& options, avatar::FittedBody& fitted) {
+  STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> photo, avatar::capturePositions(generic, fitted));
+  const std::size_t n = photo.size();
+  const auto nb = vertexNeighbours(n, generic.skin.triangles);
+  const std::vector<std::uint8_t> adjacency = segmentAdjacency(generic);
+  const std::vector<std::uint8_t> nearBoundary = nearSegmentBoundary(generic, 2);
+  std::vector<std::uint8_t> feature(n), notFeature(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    feature[v] = body::isFeatureSuperior(generic.regions[v]) ? 1 : 0;
+    notFeature[v] = 1 - feature[v];
+  }
+  const float cosGate = static_cast<float>(std::cos(options.maxNormalAngleDeg * kPi / 180.0));
+  const int segments = hanim::kJointCount;
+
+  ProjectionResult result;
+  std::vector<Vec3> displacement(n, Vec3::Zero());  // relative to the photo-cloned capture positions
+  std::vector<Vec3> current = photo;
+  std::vector<std::uint8_t> gate(n, kNoHit);
+  std::vector<float> t(n, 0.0f);
+  for (int round = 0; round < options.projectionRounds; ++round) {
+    if (round > 0)
+      smooth(generic, nb, notFeature, options.smoothingIterations, options.smoothingWeight, current);
+    const Mesh m = skinMesh(generic, current);
+    STATION_ASSIGN_OR_RETURN(const RayCaster avatarCaster, RayCaster::build(m));
+    std::vector<Vec3f> origins(n);
+    for (std::size_t v = 0; v < n; ++v)
+      origins[v] = current[v].cast<float>();
+    std::vector<Hit> hits(n);
+    scan.caster.nearestAlongLines(origins, m.normals, static_cast<float>(options.maxDistance), hits);
+    std::vector<Vec3f> hitPoints(n);
+    for (std::size_t v = 0; v < n; ++v)
+      hitPoints[v] = hits[v].hit() ? Vec3f(origins[v] + hits[v].t * m.normals[v]) : origins[v];
+    std::vector<ClosestPoint> owner(n);
+    avatarCaster.closestPoints(hitPoints, std::numeric_limits<float>::infinity(), owner);
+    for (std::size_t v = 0; v < n; ++v) {
+      const Hit& h = hits[v];
+      t[v] = h.t;
+      if (!h.hit() || m.normals[v].squaredNorm() == 0) {
+        gate[v] = kNoHit;
+        continue;
+      }
+      if (scan.triangleNormals[h.triangle].dot(m.normals[v]) < cosGate) {
+        gate[v] = kNormal;
+        continue;
+      }
+      const float conf = scan.confidenceAt(h.triangle, h.u, h.v);
+      if (conf < options.minConfidence) {
+        gate[v] = kConfidence;
+        continue;
+      }
+      const int own = generic.grid[v].segment;
+      const int hitSeg = owner[v].found() ? generic.triangleSegment[owner[v].triangle] : -1;
+      if (own >= 0 && hitSeg != own &&
+          (hitSeg < 0 || !adjacency[own * segments + hitSeg] || !nearBoundary[v])) {
+        gate[v] = kSegment;
+        continue;
+      }
+      if (feature[v] && (conf < options.featureMinConfidence || std::abs(h.t) > options.featureMaxDistance)) {
+        gate[v] = kFeatureGate;
+        continue;
+      }
+      gate[v] = kAccepted;
+    }
+    // Spikes: an accepted distance far from the median of its accepted neighbours is a misprojection.
+    std::vector<std::uint8_t> spike(n, 0);
+    for (std::size_t v = 0; v < n; ++v) {
+      if (gate[v] != kAccepted) continue;
+      std::vector<float> around;
+      for (std::uint32_t u : nb[v])
+        if (gate[u] == kAccepted)
+          around.push_back(t[u] +
+                           static_cast<float>((current[u] - current[v]).dot(m.normals[v].cast<double>())));
+      if (around.size() < 3) continue;
+      std::nth_element(around.begin(), around.begin() + around.size() / 2, around.end());
+      if (std::abs(t[v] - around[around.size() / 2]) > options.maxStep) spike[v] = 1;
+    }
+    std::vector<std::uint8_t> fixed(n, 0);
+    for (std::size_t v = 0; v < n; ++v) {
+      if (spike[v]) gate[v] = kStep;
+      if (gate[v] == kAccepted) {
+        fixed[v] = 1;
+        displacement[v] = hitPoints[v].cast<double>() - photo[v];
+      }
+    }
+    diffuse(nb, fixed, options.blendIterations, displacement);
+    for (std::size_t v = 0; v < n; ++v)
+      current[v] = photo[v] + displacement[v];
+    ++result.rounds;
+  }
+  // Denoise: accepted, surface-superior displacements averaged with their accepted neighbours.
+  for (int pass = 0; pass < options.displacementSmoothing; ++pass) {
+    std::vector<Vec3> next = displacement;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (gate[v] != kAccepted || feature[v]) continue;
+      Vec3 sum = displacement[v];
+      int count = 1;
+      for (std::uint32_t u : nb[v]) {
+        if (gate[u] != kAccepted) continue;
+        sum += displacement[u];
+        ++count;
+      }
+      next[v] = sum / count;
+    }
+    displacement.swap(next);
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    current[v] = photo[v] + displacement[v];
+  // Folds: a triangle whose normal turned against the photo-cloned one refuses its corners' hits; their
+  // displacement is diffused from the neighbours instead (a few passes, growing the refused set).
+  const Mesh photoMesh = skinMesh(generic, photo);
+  for (int pass = 0; pass < 4; ++pass) {
+    Mesh m;
+    m.positions = current;
+    m.triangles = generic.skin.triangles;
+    std::vector<std::uint8_t> fixed(n, 0);
+    for (std::size_t v = 0; v < n; ++v)
+      fixed[v] = gate[v] == kAccepted ? 1 : 0;
+    std::size_t folded = 0;
+    for (std::size_t tri = 0; tri < m.triangles.size(); ++tri) {
+      if (triangleNormal(m, tri).dot(triangleNormal(photoMesh, tri)) >= 0) continue;
+      ++folded;
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t v = m.triangles[tri][k];
+        if (gate[v] == kAccepted) gate[v] = kStep;
+        fixed[v] = 0;
+        for (std::uint32_t u : nb[v])
+          if (gate[u] == kAccepted) {
+            gate[u] = kStep;
+            fixed[u] = 0;
+          }
+      }
+    }
+    if (folded == 0) break;
+    diffuse(nb, fixed, options.blendIterations, displacement);
+    for (std::size_t v = 0; v < n; ++v)
+      current[v] = photo[v] + displacement[v];
+  }
+
+  fitted.provenance.assign(n, avatar::Provenance::kPhoto);
+  for (std::size_t v = 0; v < n; ++v) {
+    switch (gate[v]) {
+      case kAccepted:
+        ++result.accepted;
+        break;
+      case kNoHit:
+        ++result.refusedNoHit;
+        break;
+      case kNormal:
+        ++result.refusedNormal;
+        break;
+      case kConfidence:
+        ++result.refusedConfidence;
+        break;
+      case kSegment:
+        ++result.refusedSegment;
+        break;
+      case kStep:
+        ++result.refusedStep;
+        break;
+      default:
+        ++result.refusedFeature;
+        break;
+    }
+    avatar::Provenance p;
+    if (gate[v] == kAccepted)
+      p = avatar::Provenance::kScan;
+    else if (feature[v])
+      p = avatar::Provenance::kFeature;
+    else if (displacement[v].norm() > options.blendedThreshold)
+      p = avatar::Provenance::kBlended;
+    else
+      p = avatar::Provenance::kPhoto;
+    fitted.provenance[v] = p;
+    switch (p) {
+      case avatar::Provenance::kScan:
+        ++result.scan;
+        break;
+      case avatar::Provenance::kFeature:
+        ++result.feature;
+        break;
+      case avatar::Provenance::kBlended:
+        ++result.blended;
+        break;
+      default:
+        ++result.photo;
+        break;
+    }
+  }
+  STATION_ASSIGN_OR_RETURN(std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, current));
+  fitted.restPositions = std::move(rest);
+  STATION_ASSIGN_OR_RETURN(fitted.scanDistance, scanDistances(generic, scan, fitted, options.maxDistance));
+  return result;
+}
+
+}  // namespace station::refine

@@ -1,0 +1,221 @@
+// refineToScan: alignment, posture correction and projection in order, with timings and a report.
+#include "fitting/refine/refine.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fitting/refine/stages.h"
+
+namespace station::refine {
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Mean and 95th percentile of |d| over finite values.
+void absStats(const std::vector<float>& d, double& mean, double& p95) {
+  std::vector<double> a;
+  for (float x : d)
+    if (std::isfinite(x)) a.push_back(std::abs(x));
+  mean = p95 = 0;
+  if (a.empty()) return;
+  for (double x : a)
+    mean += x;
+  mean /= static_cast<double>(a.size());
+  const std::size_t k =
+      std::min(a.size() - 1, static_cast<std::size_t>(0.95 * static_cast<double>(a.size())));
+  std::nth_element(a.begin(), a.begin() + k, a.end());
+  p95 = a[k];
+}
+
+}  // namespace
+
+ConfigSchema refineConfigSchema() {
+  const RefineOptions d;
+  ConfigSchema s;
+  const std::string p = "fitting.refine.";
+  s.addBool(p + "enabled", d.enabled,
+            "refine the photo-cloned body onto the scan (false: keep the photo shape)");
+  s.addInt(p + "similarity_iterations", d.similarityIterations, 0, 50, "", "scale + translation ICP rounds");
+  s.addInt(p + "rigid_iterations", d.rigidIterations, 0, 50, "", "rigid point-to-plane ICP rounds");
+  s.addDouble(p + "align_max_distance", d.alignMaxDistance, 0.005, 1.0, "m",
+              "alignment ignores correspondences farther than this");
+  s.addDouble(p + "align_min_scale", d.alignMinScale, 0.5, 1.0, "",
+              "smallest uniform scale alignment may apply");
+  s.addDouble(p + "align_max_scale", d.alignMaxScale, 1.0, 2.0, "",
+              "largest uniform scale alignment may apply");
+  s.addBool(p + "correct_posture", d.correctPosture,
+            "fit shoulder/elbow/hip/knee/spine rotations to the scan");
+  s.addInt(p + "posture_iterations", d.postureIterations, 0, 20, "", "passes over the joint chain");
+  s.addDouble(p + "posture_max_distance", d.postureMaxDistance, 0.005, 0.5, "m",
+              "posture correspondences farther than this are ignored");
+  s.addDouble(p + "posture_max_angle_deg", d.postureMaxAngleDeg, 0.0, 90.0, "deg",
+              "largest correction of one joint in one pass");
+  s.addDouble(p + "max_distance", d.maxDistance, 0.001, 0.5, "m",
+              "scan hits farther along the normal are refused");
+  s.addDouble(p + "max_normal_angle_deg", d.maxNormalAngleDeg, 0.0, 180.0, "deg",
+              "hits whose scan normal differs more from the vertex normal are refused");
+  s.addDouble(p + "min_confidence", d.minConfidence, 0.0, 1.0, "",
+              "hits with lower scan confidence are refused");
+  s.addDouble(p + "max_step", d.maxStep, 0.0005, 0.5, "m",
+              "hits that differ from the neighbours' median distance by more are refused as spikes");
+  s.addDouble(p + "feature_min_confidence", d.featureMinConfidence, 0.0, 1.0, "",
+              "scan confidence needed to move a feature-superior vertex (face features, hands, feet)");
+  s.addDouble(p + "feature_max_distance", d.featureMaxDistance, 0.0, 0.5, "m",
+              "largest move of a feature-superior vertex onto the scan");
+  s.addInt(p + "projection_rounds", d.projectionRounds, 1, 10, "", "project, smooth, project again");
+  s.addInt(p + "smoothing_iterations", d.smoothingIterations, 0, 100, "", "Laplacian passes between rounds");
+  s.addDouble(p + "smoothing_weight", d.smoothingWeight, 0.01, 1.0, "", "step of each Laplacian pass");
+  s.addInt(p + "blend_iterations", d.blendIterations, 0, 10000, "",
+           "diffusion passes carrying displacement into refused vertices");
+  s.addInt(p + "displacement_smoothing", d.displacementSmoothing, 0, 100, "",
+           "passes averaging accepted displacements after the last round (denoising)");
+  s.addDouble(p + "blended_threshold", d.blendedThreshold, 0.0, 0.1, "m",
+              "refused vertices moved more than this are marked blended, else photo");
+  return s;
+}
+
+Result<RefineOptions> refineOptionsFromConfig(const Config& c) {
+  RefineOptions o;
+  const std::string p = "fitting.refine.";
+  o.enabled = c.getBool(p + "enabled");
+  o.similarityIterations = static_cast<int>(c.getInt(p + "similarity_iterations"));
+  o.rigidIterations = static_cast<int>(c.getInt(p + "rigid_iterations"));
+  o.alignMaxDistance = c.getDouble(p + "align_max_distance");
+  o.alignMinScale = c.getDouble(p + "align_min_scale");
+  o.alignMaxScale = c.getDouble(p + "align_max_scale");
+  o.correctPosture = c.getBool(p + "correct_posture");
+  o.postureIterations = static_cast<int>(c.getInt(p + "posture_iterations"));
+  o.postureMaxDistance = c.getDouble(p + "posture_max_distance");
+  o.postureMaxAngleDeg = c.getDouble(p + "posture_max_angle_deg");
+  o.maxDistance = c.getDouble(p + "max_distance");
+  o.maxNormalAngleDeg = c.getDouble(p + "max_normal_angle_deg");
+  o.minConfidence = c.getDouble(p + "min_confidence");
+  o.maxStep = c.getDouble(p + "max_step");
+  o.featureMinConfidence = c.getDouble(p + "feature_min_confidence");
+  o.featureMaxDistance = c.getDouble(p + "feature_max_distance");
+  o.projectionRounds = static_cast<int>(c.getInt(p + "projection_rounds"));
+  o.smoothingIterations = static_cast<int>(c.getInt(p + "smoothing_iterations"));
+  o.smoothingWeight = c.getDouble(p + "smoothing_weight");
+  o.blendIterations = static_cast<int>(c.getInt(p + "blend_iterations"));
+  o.displacementSmoothing = static_cast<int>(c.getInt(p + "displacement_smoothing"));
+  o.blendedThreshold = c.getDouble(p + "blended_threshold");
+  STATION_TRY(checkRefineOptions(o));
+  return o;
+}
+
+Status checkRefineOptions(const RefineOptions& o) {
+  auto bad = [](const std::string& what) {
+    return Error(ErrorCode::kInvalidArgument, "fitting.refine." + what);
+  };
+  if (o.similarityIterations < 0 || o.rigidIterations < 0 || o.postureIterations < 0)
+    return bad("*_iterations must be >= 0");
+  if (!(o.alignMinScale > 0 && o.alignMinScale <= 1.0 && o.alignMaxScale >= 1.0))
+    return bad("align_min_scale must be in (0, 1] and align_max_scale >= 1");
+  if (!(o.alignMaxDistance > 0) || !(o.postureMaxDistance > 0) || !(o.maxDistance > 0))
+    return bad("align_max_distance, posture_max_distance and max_distance must be > 0 (metres)");
+  if (!(o.maxNormalAngleDeg >= 0 && o.maxNormalAngleDeg <= 180))
+    return bad("max_normal_angle_deg must be in [0, 180]");
+  if (!(o.minConfidence >= 0 && o.minConfidence <= 1 && o.featureMinConfidence >= 0 &&
+        o.featureMinConfidence <= 1))
+    return bad("min_confidence and feature_min_confidence must be in [0, 1]");
+  if (!(o.maxStep > 0) || !(o.featureMaxDistance >= 0))
+    return bad("max_step must be > 0, feature_max_distance >= 0");
+  if (o.projectionRounds < 1) return bad("projection_rounds must be >= 1");
+  if (!(o.smoothingWeight > 0 && o.smoothingWeight <= 1)) return bad("smoothing_weight must be in (0, 1]");
+  if (o.smoothingIterations < 0 || o.blendIterations < 0 || o.displacementSmoothing < 0)
+    return bad("smoothing_iterations, blend_iterations and displacement_smoothing must be >= 0");
+  return ok();
+}
+
+Result<RefineReport> refineToScan(const body::GenericBody& generic, const Mesh& scan,
+                                  std::span<const float> confidence, const RefineOptions& options,
+                                  avatar::FittedBody& fitted) {
+  const auto start = std::chrono::steady_clock::now();
+  STATION_TRY(checkRefineOptions(options));
+  STATION_TRY(avatar::checkFitted(generic, fitted));
+  STATION_ASSIGN_OR_RETURN(const ScanIndex index, buildScanIndex(scan, confidence));
+  RefineReport report;
+  {
+    STATION_ASSIGN_OR_RETURN(const std::vector<float> initial,
+                             scanDistances(generic, index, fitted, options.maxDistance));
+    absStats(initial, report.initialDistanceMean, report.initialDistanceP95);
+  }
+  if (!options.enabled) {
+    STATION_ASSIGN_OR_RETURN(fitted.scanDistance, scanDistances(generic, index, fitted, options.maxDistance));
+    absStats(fitted.scanDistance, report.scanDistanceMean, report.scanDistanceP95);
+    report.warnings.push_back("refinement disabled (fitting.refine.enabled = false): photo shape kept");
+    report.totalMs = msSince(start);
+    return report;
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  STATION_ASSIGN_OR_RETURN(const AlignResult align, alignToScan(generic, index, options, fitted));
+  report.alignMs = msSince(t0);
+  report.alignScale = align.scale;
+  report.alignTranslation = align.translation;
+  report.alignRotationDeg = align.rotationDeg;
+  report.iterations += align.iterations;
+  if (align.correspondences < 200)
+    report.warnings.push_back("alignment found only " + std::to_string(align.correspondences) +
+                              " correspondences: is the scan in the world frame and in metres?");
+  t0 = std::chrono::steady_clock::now();
+  if (options.correctPosture) {
+    STATION_ASSIGN_OR_RETURN(const PostureResult posture, correctPosture(generic, index, options, fitted));
+    report.postureMaxChangeDeg = posture.maxChangeDeg;
+    report.iterations += posture.passes;
+  }
+  report.postureMs = msSince(t0);
+  t0 = std::chrono::steady_clock::now();
+  STATION_ASSIGN_OR_RETURN(const ProjectionResult proj, projectToScan(generic, index, options, fitted));
+  report.projectMs = msSince(t0);
+  report.iterations += proj.rounds;
+  const double n = static_cast<double>(fitted.provenance.size());
+  report.scanVertices = proj.scan;
+  report.photoVertices = proj.photo;
+  report.blendedVertices = proj.blended;
+  report.featureVertices = proj.feature;
+  report.scanShare = proj.scan / n;
+  report.photoShare = proj.photo / n;
+  report.blendedShare = proj.blended / n;
+  report.featureShare = proj.feature / n;
+  report.refusedNoHit = proj.refusedNoHit;
+  report.refusedNormal = proj.refusedNormal;
+  report.refusedConfidence = proj.refusedConfidence;
+  report.refusedSegment = proj.refusedSegment;
+  report.refusedStep = proj.refusedStep;
+  absStats(fitted.scanDistance, report.scanDistanceMean, report.scanDistanceP95);
+  if (report.scanShare < 0.5)
+    report.warnings.push_back("only " + std::to_string(static_cast<int>(100 * report.scanShare)) +
+                              "% of the skin landed on the scan: the scan has large holes or the photo clone "
+                              "is far from it");
+  report.totalMs = msSince(start);
+  return report;
+}
+
+std::string refineReportJson(const RefineReport& r) {
+  nlohmann::json j;
+  j["shares"] = {{"scan", r.scanShare},
+                 {"photo", r.photoShare},
+                 {"blended", r.blendedShare},
+                 {"feature", r.featureShare}};
+  j["refused"] = {{"no_hit", r.refusedNoHit},
+                  {"normal", r.refusedNormal},
+                  {"confidence", r.refusedConfidence},
+                  {"segment", r.refusedSegment},
+                  {"step", r.refusedStep}};
+  j["scan_distance_m"] = {{"mean", r.scanDistanceMean}, {"p95", r.scanDistanceP95}};
+  j["initial_distance_m"] = {{"mean", r.initialDistanceMean}, {"p95", r.initialDistanceP95}};
+  j["align"] = {{"scale", r.alignScale},
+                {"translation_m", {r.alignTranslation.x(), r.alignTranslation.y(), r.alignTranslation.z()}},
+                {"rotation_deg", r.alignRotationDeg}};
+  j["posture_max_change_deg"] = r.postureMaxChangeDeg;
+  j["iterations"] = r.iterations;
+  j["ms"] = {{"align", r.alignMs}, {"posture", r.postureMs}, {"project", r.projectMs}, {"total", r.totalMs}};
+  j["warnings"] = r.warnings;
+  return j.dump(2);
+}
+
+}  // namespace station::refine

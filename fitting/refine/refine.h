@@ -1,0 +1,93 @@
+#pragma once
+// Range refinement of a photo-cloned body (paper §2.2, DESIGN §7.2): align the body to the scan (scale +
+// translation, then rigid point-to-plane ICP), correct the posture (shoulder, elbow, hip, knee and spine
+// rotations fitted to the scan), then move every vertex along its normal to the nearest scan hit in either
+// direction, gated by distance, normal agreement, scan confidence and body segment. Refused vertices keep
+// the photo-cloned shape and receive a displacement diffused smoothly from their accepted neighbours.
+// Feature-superior regions (face features, hands, feet) keep the photo shape unless the scan is reliable.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/mesh.h"
+#include "core/result.h"
+#include "fitting/avatar/avatar.h"
+#include "fitting/body/generic_body.h"
+
+namespace station::refine {
+
+// Everything that steers refinement. Defaults are what the quality benchmark runs.
+struct RefineOptions {
+  bool enabled = true;  // false: refineToScan only validates its inputs and records scan distances
+  // Alignment.
+  int similarityIterations = 6;    // scale + translation ICP rounds (point-to-plane; 2 translation-only)
+  int rigidIterations = 6;         // rigid point-to-plane ICP rounds
+  double alignMaxDistance = 0.10;  // correspondences farther than this are ignored while aligning (m)
+  double alignMinScale = 0.995;    // the similarity step never scales below this ... (the photo clone's
+  double alignMaxScale = 1.005;    // ... or above this  stature is trusted within 0.5 %: a wider range lets
+                                   // a shoulder line that sits too high shrink the whole body)
+  // Posture.
+  bool correctPosture = true;        // fit shoulder/elbow/hip/knee/spine rotations to the scan
+  int postureIterations = 3;         // passes over the joint chain
+  double postureMaxDistance = 0.08;  // posture correspondences farther than this are ignored (m)
+  double postureMaxAngleDeg = 30.0;  // largest correction of one joint in one pass (degrees)
+  // Projection gates.
+  double maxDistance = 0.04;        // a scan hit farther along the normal than this is refused (m)
+  double maxNormalAngleDeg = 60.0;  // refused when the scan normal differs more from the vertex normal
+  double minConfidence = 0.3;       // refused when the scan confidence at the hit is lower, [0, 1]
+  double maxStep = 0.012;           // refused when the displacement differs from its accepted
+                                    // neighbours' median by more than this (misprojection spike, m)
+  // Feature-superior regions (body::isFeatureSuperior) accept a hit only when the scan is reliable there.
+  double featureMinConfidence = 0.9;  // scan confidence needed in feature regions, [0, 1]
+  double featureMaxDistance = 0.004;  // largest move of a feature vertex onto the scan (m)
+  // Rounds and smoothing.
+  int projectionRounds = 2;         // project, smooth, project again
+  int smoothingIterations = 3;      // Laplacian smoothing passes of the skin between rounds
+  double smoothingWeight = 0.5;     // step of each Laplacian pass towards the neighbour mean, (0, 1]
+  int blendIterations = 300;        // Gauss-Seidel passes diffusing displacement into refused vertices
+  int displacementSmoothing = 2;    // passes averaging accepted displacements after the last round
+  double blendedThreshold = 0.001;  // a refused vertex moved more than this is "blended", else "photo" (m)
+};
+
+// The refinement keys, under "fitting.refine." (enabled, gates, iterations, smoothing).
+ConfigSchema refineConfigSchema();
+// Reads the options from a config validated against a schema that merged refineConfigSchema().
+Result<RefineOptions> refineOptionsFromConfig(const Config& config);
+// Checks ranges and consistency of options (the error names the field and the allowed range).
+Status checkRefineOptions(const RefineOptions& options);
+
+// What refinement did.
+struct RefineReport {
+  // Share of vertices per provenance after refinement, [0, 1] each.
+  double scanShare = 0, photoShare = 0, blendedShare = 0, featureShare = 0;
+  std::size_t scanVertices = 0, photoVertices = 0, blendedVertices = 0, featureVertices = 0;
+  // Refused-hit reasons of the last projection round (vertex counts).
+  std::size_t refusedNoHit = 0, refusedNormal = 0, refusedConfidence = 0, refusedSegment = 0, refusedStep = 0;
+  // |scanDistance| over vertices with a hit after refinement (m).
+  double scanDistanceMean = 0, scanDistanceP95 = 0;
+  // Before refinement (photo-cloned body after nothing): the same statistic, for the report.
+  double initialDistanceMean = 0, initialDistanceP95 = 0;
+  double alignScale = 1.0;               // uniform scale applied by alignment
+  Vec3 alignTranslation = Vec3::Zero();  // translation applied by alignment (m)
+  double alignRotationDeg = 0;           // rotation angle of the rigid step (degrees)
+  double postureMaxChangeDeg = 0;        // largest joint rotation change made by posture correction
+  int iterations = 0;                    // ICP + posture + projection rounds run
+  double alignMs = 0, postureMs = 0, projectMs = 0, totalMs = 0;  // timings (ms)
+  std::vector<std::string> warnings;  // things the operator should know (low coverage, ...)
+};
+
+// Refines `fitted` (photo-cloned, in its capture pose) onto `scan` (world frame, metres, outward
+// triangles) with `confidence` per scan vertex in [0, 1] (empty = all 1). Updates the pose (alignment and
+// posture), restPositions (via exact inverse skinning of the refined capture skin), provenance and
+// scanDistance (signed distance along the final normal to the scan, NaN where no hit within
+// maxDistance). Errors: empty scan, confidence of the wrong size, invalid options or fitted body.
+Result<RefineReport> refineToScan(const body::GenericBody& generic, const Mesh& scan,
+                                  std::span<const float> confidence, const RefineOptions& options,
+                                  avatar::FittedBody& fitted);
+
+// The report as JSON text (for report.json).
+std::string refineReportJson(const RefineReport& report);
+
+}  // namespace station::refine

@@ -1,0 +1,72 @@
+#pragma once
+// The three refinement stages, callable one by one (refineToScan runs them in order): alignment, posture
+// correction and projection. Each works on the fitted body's capture pose and updates it in place.
+
+#include <string>
+#include <vector>
+
+#include "fitting/avatar/avatar.h"
+#include "fitting/body/generic_body.h"
+#include "fitting/refine/refine.h"
+#include "fitting/refine/scan_index.h"
+
+namespace station::refine {
+
+// What alignment found.
+struct AlignResult {
+  double scale = 1.0;               // uniform scale about the world origin
+  Vec3 translation = Vec3::Zero();  // total translation (m)
+  double rotationDeg = 0;           // angle of the total rigid rotation (degrees)
+  int iterations = 0;               // ICP rounds run
+  double meanDistance = 0;          // mean correspondence distance after the last round (m)
+  std::size_t correspondences = 0;  // pairs used in the last round
+};
+// Scale + translation ICP (point-to-point), then rigid point-to-plane ICP, on surface-superior vertices.
+// Changes restPositions/restJointCentres (scale) and the pose (root rotation and translation).
+Result<AlignResult> alignToScan(const body::GenericBody& generic, const ScanIndex& scan,
+                                const RefineOptions& options, avatar::FittedBody& fitted);
+
+// Applies p -> scale * p (about the world origin) to a fitted body's capture skin: scales rest positions,
+// rest joint centres and the root translation.
+void scaleFitted(avatar::FittedBody& fitted, double scale);
+// Applies the rigid motion p -> rotation * p + translation to the capture skin (root rotation/translation).
+void moveFitted(avatar::FittedBody& fitted, const Eigen::Matrix3d& rotation, const Vec3& translation);
+
+// What posture correction changed.
+struct PostureResult {
+  struct Change {
+    std::string joint;                // H-Anim joint name
+    double angleDeg = 0;              // total rotation change over all passes (degrees)
+    std::size_t correspondences = 0;  // pairs used in the last pass
+  };
+  std::vector<Change> changes;  // spine, shoulders, elbows, hips, knees
+  double maxChangeDeg = 0;
+  int passes = 0;
+};
+// Rotates vl5 (spine), l/r_shoulder, l/r_elbow, l/r_hip and l/r_knee about their capture centres so the
+// vertices their bone moves (weight >= 0.7) fit the scan (point-to-plane, damped against twist).
+Result<PostureResult> correctPosture(const body::GenericBody& generic, const ScanIndex& scan,
+                                     const RefineOptions& options, avatar::FittedBody& fitted);
+
+// Rotates joint `joint` by the world rotation `delta` about its capture centre (children follow).
+Status rotateJointWorld(avatar::FittedBody& fitted, int joint, const Eigen::Matrix3d& delta);
+
+// What projection did (the last round's gate statistics and the final provenance counts).
+struct ProjectionResult {
+  std::size_t accepted = 0, refusedNoHit = 0, refusedNormal = 0, refusedConfidence = 0, refusedSegment = 0,
+              refusedStep = 0, refusedFeature = 0;
+  std::size_t scan = 0, photo = 0, blended = 0, feature = 0;  // final provenance counts
+  int rounds = 0;
+};
+// Projects the capture skin onto the scan along vertex normals (both directions), smooths between
+// rounds, diffuses displacement into refused vertices, sets provenance and scanDistance, and stores the
+// result as restPositions (exact inverse skinning).
+Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const ScanIndex& scan,
+                                       const RefineOptions& options, avatar::FittedBody& fitted);
+
+// Signed distance along each vertex normal of the capture skin to the scan (nearest hit both ways within
+// maxDistance; NaN where none).
+Result<std::vector<float>> scanDistances(const body::GenericBody& generic, const ScanIndex& scan,
+                                         const avatar::FittedBody& fitted, double maxDistance);
+
+}  // namespace station::refine

@@ -1,0 +1,118 @@
+// Measurements: tape-measure girths of analytic sections, the right piece of a multi-part section, and
+// plausible values on the generic body (with measureAvatar == measureMesh on its capture skin).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fitting/hanim/hanim.h"
+#include "fitting/measure/measure.h"
+
+namespace station::measure {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Closed elliptic cylinder (semi-axes a along x, b along z) from y0 to y1 centred at (cx, cz).
+Mesh ellipticCylinder(double a, double b, double y0, double y1, double cx = 0, double cz = 0, int n = 256) {
+  Mesh m;
+  const int rings = 8;
+  for (int r = 0; r <= rings; ++r) {
+    const double y = y0 + (y1 - y0) * r / rings;
+    for (int i = 0; i < n; ++i) {
+      const double t = 2 * kPi * i / n;
+      m.positions.emplace_back(cx + a * std::cos(t), y, cz + b * std::sin(t));
+    }
+  }
+  for (int r = 0; r < rings; ++r) {
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t p = r * n + i, q = r * n + (i + 1) % n;
+      m.triangles.emplace_back(p, q + n, q);
+      m.triangles.emplace_back(p, p + n, q + n);
+    }
+  }
+  const std::uint32_t bottom = static_cast<std::uint32_t>(m.positions.size());
+  m.positions.emplace_back(cx, y0, cz);
+  m.positions.emplace_back(cx, y1, cz);
+  for (int i = 0; i < n; ++i) {
+    m.triangles.emplace_back(bottom, i, (i + 1) % n);
+    m.triangles.emplace_back(bottom + 1, rings * n + (i + 1) % n, rings * n + i);
+  }
+  return m;
+}
+
+double ramanujan(double a, double b) {
+  const double h = (a - b) * (a - b) / ((a + b) * (a + b));
+  return kPi * (a + b) * (1 + 3 * h / (10 + std::sqrt(4 - 3 * h)));
+}
+
+TEST(Measure, EllipseSectionMatchesAnalyticPerimeter) {
+  const Mesh m = ellipticCylinder(0.16, 0.11, 0.0, 1.0);
+  auto g = convexGirth(m, Vec3(0, 0.43, 0), Vec3::UnitY());
+  ASSERT_TRUE(g) << g.error().toString();
+  EXPECT_NEAR(*g, ramanujan(0.16, 0.11), 0.01 * ramanujan(0.16, 0.11));
+  // A circle cut at 30 degrees is an ellipse with semi-axes r and r / cos 30.
+  const Mesh c = ellipticCylinder(0.05, 0.05, 0.0, 1.0);
+  const Vec3 n(0, std::cos(kPi / 6), std::sin(kPi / 6));
+  auto tilted = convexGirth(c, Vec3(0, 0.5, 0), n);
+  ASSERT_TRUE(tilted) << tilted.error().toString();
+  const double expected = ramanujan(0.05, 0.05 / std::cos(kPi / 6));
+  EXPECT_NEAR(*tilted, expected, 0.01 * expected);
+}
+
+TEST(Measure, PicksThePieceAroundThePoint) {
+  Mesh legs = ellipticCylinder(0.06, 0.06, 0.0, 0.8, 0.1, 0.0);
+  appendMesh(legs, ellipticCylinder(0.08, 0.07, 0.0, 0.8, -0.12, 0.0));
+  auto left = convexGirth(legs, Vec3(0.1, 0.4, 0), Vec3::UnitY());
+  auto right = convexGirth(legs, Vec3(-0.12, 0.4, 0), Vec3::UnitY());
+  ASSERT_TRUE(left);
+  ASSERT_TRUE(right);
+  EXPECT_NEAR(*left, 2 * kPi * 0.06, 0.01 * 2 * kPi * 0.06);
+  EXPECT_NEAR(*right, ramanujan(0.08, 0.07), 0.01 * ramanujan(0.08, 0.07));
+  EXPECT_FALSE(convexGirth(legs, Vec3(0, 2.0, 0), Vec3::UnitY()));  // above everything
+}
+
+TEST(Measure, GenericBodyMeasurementsArePlausible) {
+  const body::GenericBody& generic = body::buildGenericBody();
+  const avatar::FittedBody fitted = avatar::genericFitted(generic);
+  auto ms = measureAvatar(generic, fitted);
+  ASSERT_TRUE(ms) << ms.error().toString();
+  std::map<std::string, double> v;
+  for (const Measurement& m : *ms) {
+    EXPECT_FALSE(m.isoName.empty());
+    EXPECT_EQ(m.unit, "m");
+    v[m.key] = m.value;
+  }
+  const Eigen::AlignedBox3d box = boundingBox(generic.skin);
+  EXPECT_NEAR(v["stature"], box.max().y() - box.min().y(), 1e-9);
+  const std::map<std::string, std::pair<double, double>> ranges = {
+      {"neck_girth", {0.28, 0.46}},      {"chest_girth", {0.75, 1.25}}, {"waist_girth", {0.6, 1.1}},
+      {"hip_girth", {0.8, 1.25}},        {"thigh_girth", {0.4, 0.7}},   {"calf_girth", {0.28, 0.45}},
+      {"upper_arm_girth", {0.2, 0.38}},  {"inseam", {0.65, 0.9}},       {"arm_length", {0.45, 0.7}},
+      {"shoulder_breadth", {0.36, 0.55}}};
+  for (const auto& [key, range] : ranges) {
+    ASSERT_TRUE(v.count(key)) << key;
+    EXPECT_GT(v[key], range.first) << key;
+    EXPECT_LT(v[key], range.second) << key;
+  }
+  EXPECT_LT(v["waist_girth"], v["hip_girth"]);
+  // Same numbers through measureMesh on the capture skin with the joint centres as landmarks.
+  auto mesh = avatar::captureMesh(generic, fitted);
+  auto centres = avatar::captureJointCentres(fitted);
+  ASSERT_TRUE(mesh && centres);
+  Landmarks landmarks;
+  for (std::size_t j = 0; j < centres->size(); ++j)
+    landmarks[std::string(hanim::joints()[j].name)] = (*centres)[j];
+  auto again = measureMesh(*mesh, landmarks);
+  ASSERT_TRUE(again);
+  ASSERT_EQ(again->size(), ms->size());
+  for (std::size_t i = 0; i < ms->size(); ++i)
+    EXPECT_DOUBLE_EQ((*again)[i].value, (*ms)[i].value);
+  landmarks.erase("l_knee");
+  auto missing = measureMesh(*mesh, landmarks);
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().message().find("l_knee"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace station::measure

@@ -1,0 +1,137 @@
+// Post-processing: joint correction keeps the skin in place, crossing contours are reordered, seams stay
+// stuck, the shoulder spline repairs a dent, and topology never changes.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "fitting/hanim/hanim.h"
+#include "fitting/post/post.h"
+
+namespace station::post {
+namespace {
+
+const body::GenericBody& generic() {
+  return body::buildGenericBody();
+}
+
+int joint(const char* name) {
+  return *hanim::jointIndex(name);
+}
+
+TEST(Post, JointMovesToContourCentreAndSkinStays) {
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  fitted.pose.rotations[joint("l_elbow")] = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Vec3::UnitX()));
+  fitted.pose.rotations[joint("r_knee")] = Eigen::Quaterniond(Eigen::AngleAxisd(-0.5, Vec3::UnitX()));
+  fitted.pose.rotations[joint("l_shoulder")] = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
+  for (const char* name : {"l_elbow", "r_knee"}) {
+    auto before = avatar::capturePositions(generic(), fitted);
+    ASSERT_TRUE(before);
+    // Push the centre 1.5 cm off, then correct it back onto the contour centre.
+    auto centres = avatar::captureJointCentres(fitted);
+    ASSERT_TRUE(centres);
+    auto off =
+        moveJointCentre(generic(), fitted, joint(name), (*centres)[joint(name)] + Vec3(0.015, 0, 0.01));
+    ASSERT_TRUE(off) << off.error().toString();
+    EXPECT_LT(*off, 1e-6);
+    auto target = jointContourCentre(generic(), fitted, joint(name));
+    ASSERT_TRUE(target);
+    auto drift = moveJointCentre(generic(), fitted, joint(name), *target);
+    ASSERT_TRUE(drift) << drift.error().toString();
+    EXPECT_LT(*drift, 1e-6);
+    auto after = avatar::captureJointCentres(fitted);
+    ASSERT_TRUE(after);
+    EXPECT_LT(((*after)[joint(name)] - *target).norm(), 1e-9);
+    EXPECT_GT(((*after)[joint(name)] - (*centres)[joint(name)] - Vec3(0.015, 0, 0.01)).norm(), 0.005);
+    auto skin = avatar::capturePositions(generic(), fitted);
+    ASSERT_TRUE(skin);
+    double worst = 0;
+    for (std::size_t v = 0; v < skin->size(); ++v)
+      worst = std::max(worst, ((*skin)[v] - (*before)[v]).norm());
+    EXPECT_LT(worst, 1e-6);
+    // The other joints did not move.
+    for (std::size_t j = 0; j < after->size(); ++j)
+      if (static_cast<int>(j) != joint(name)) {
+        EXPECT_LT(((*after)[j] - (*centres)[j]).norm(), 1e-9) << j;
+      }
+  }
+  EXPECT_FALSE(moveJointCentre(generic(), fitted, 0, Vec3::Zero()));
+}
+
+TEST(Post, ReorderRemovesSelfCrossing) {
+  const std::size_t baseline = countCrossingContours(generic(), generic().skin.positions);
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  const std::vector<std::uint32_t>& ring = generic().segments[*hanim::segmentIndex("l_thigh")].contours[4];
+  std::swap(fitted.restPositions[ring[3]], fitted.restPositions[ring[9]]);
+  ASSERT_GT(countCrossingContours(generic(), fitted.restPositions), baseline);
+  PostOptions options;
+  options.shoulderSpline = false;
+  options.correctJoints = false;
+  auto report = postProcess(generic(), nullptr, options, fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  EXPECT_GE(report->contoursReordered, 1u);
+  EXPECT_EQ(report->contoursCrossingAfter, baseline);
+  EXPECT_EQ(countCrossingContours(generic(), fitted.restPositions), baseline);
+  EXPECT_LT((fitted.restPositions[ring[3]] - generic().skin.positions[ring[3]]).norm(), 1e-9);
+  EXPECT_LT((fitted.restPositions[ring[9]] - generic().skin.positions[ring[9]]).norm(), 1e-9);
+}
+
+TEST(Post, SeamsStuckTopologyKeptWithScan) {
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  fitted.provenance.assign(fitted.provenance.size(), avatar::Provenance::kScan);
+  Mesh scan;
+  scan.positions = generic().skin.positions;
+  scan.triangles = generic().skin.triangles;
+  for (Vec3& p : scan.positions)
+    p *= 1.002;
+  auto report = postProcess(generic(), &scan, fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  EXPECT_EQ(report->seamGapMax, 0.0);
+  EXPECT_EQ(report->seamMismatches, 0u);
+  EXPECT_GT(report->seamPairs, 100u);
+  EXPECT_EQ(report->joints.size(), 4u);
+  EXPECT_LT(report->skinDriftMax, 1e-6);
+  EXPECT_GT(report->contoursProjected, 10u);
+  auto mesh = avatar::captureMesh(generic(), fitted);
+  ASSERT_TRUE(mesh);
+  ASSERT_EQ(mesh->positions.size(), generic().skin.positions.size());
+  ASSERT_EQ(mesh->triangles.size(), generic().skin.triangles.size());
+  std::size_t flipped = 0;
+  for (std::size_t t = 0; t < mesh->triangles.size(); ++t) {
+    ASSERT_EQ(mesh->triangles[t], generic().skin.triangles[t]);
+    if (triangleNormal(*mesh, t).dot(triangleNormal(generic().skin, t)) < 0) ++flipped;
+  }
+  EXPECT_EQ(flipped, 0u);
+  EXPECT_TRUE(avatar::checkFitted(generic(), fitted));
+}
+
+TEST(Post, ShoulderSplineRepairsADent) {
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  const body::SkinSegment& yoke = generic().segments[*hanim::segmentIndex("t1")];
+  const std::vector<std::uint32_t>& armRing =
+      generic().segments[*hanim::segmentIndex("l_upperarm")].contours[0];
+  const std::vector<std::uint32_t>& middle = yoke.contours[yoke.contours.size() / 2];
+  const std::vector<Vec3f> normals = computeVertexNormals(generic().skin);
+  // Dent (25 mm inwards) the middle of the yoke columns that start on the left arm's boundary contour (the
+  // shoulder top).
+  std::vector<std::uint32_t> dented;
+  for (std::size_t k = 0; k < middle.size(); ++k) {
+    if (std::find(armRing.begin(), armRing.end(), yoke.contours[0][k]) == armRing.end()) continue;
+    fitted.restPositions[middle[k]] -= 0.025 * normals[middle[k]].cast<double>();
+    dented.push_back(middle[k]);
+  }
+  ASSERT_FALSE(dented.empty());
+  PostOptions options;
+  options.correctJoints = false;
+  auto report = postProcess(generic(), nullptr, options, fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  EXPECT_GT(report->shoulderVerticesMoved, 0u);
+  double worst = 0;
+  for (std::uint32_t v : dented)
+    worst = std::max(worst, (fitted.restPositions[v] - generic().skin.positions[v]).norm());
+  EXPECT_LT(worst, 0.015);  // from 25 mm down to the spline's distance from the generic shoulder
+}
+
+}  // namespace
+}  // namespace station::post

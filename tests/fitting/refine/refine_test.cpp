@@ -1,0 +1,296 @@
+// Refinement on synthetic scans made from the generic body: a scaled copy is reached exactly, holes keep
+// the photo shape and blend smoothly, arms never land on the torso, feature regions keep their shape.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/raycast/ray_caster.h"
+#include "fitting/hanim/hanim.h"
+#include "fitting/refine/refine.h"
+#include "fitting/refine/stages.h"
+
+namespace station::refine {
+namespace {
+
+const body::GenericBody& generic() {
+  return body::buildGenericBody();
+}
+
+// The generic skin, optionally moved `offset` along its normals.
+Mesh genericScan(double offset) {
+  Mesh m;
+  m.positions = generic().skin.positions;
+  m.triangles = generic().skin.triangles;
+  const std::vector<Vec3f> n = computeVertexNormals(m);
+  for (std::size_t v = 0; v < m.positions.size(); ++v)
+    m.positions[v] += offset * n[v].cast<double>();
+  m.triangleGroup = generic().triangleSegment;
+  return m;
+}
+
+// Keeps only the triangles `keep` accepts (vertices are not compacted: fine for the ray caster).
+template <class Keep>
+Mesh filterTriangles(const Mesh& m, Keep keep) {
+  Mesh out = m;
+  out.triangles.clear();
+  out.triangleGroup.clear();
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    if (!keep(t)) continue;
+    out.triangles.push_back(m.triangles[t]);
+    out.triangleGroup.push_back(m.triangleGroup[t]);
+  }
+  return out;
+}
+
+// Mean distance of the fitted capture skin to a mesh (closest points), over every vertex or only over the
+// surface-superior ones.
+double meanDistanceTo(const avatar::FittedBody& fitted, const Mesh& target, bool surfaceOnly = false) {
+  auto pos = avatar::capturePositions(generic(), fitted);
+  EXPECT_TRUE(pos);
+  auto caster = RayCaster::build(target);
+  EXPECT_TRUE(caster);
+  std::vector<Vec3f> pts;
+  for (const Vec3& p : *pos)
+    pts.push_back(p.cast<float>());
+  std::vector<ClosestPoint> cp(pts.size());
+  caster->closestPoints(pts, 1.0f, cp);
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < cp.size(); ++v) {
+    if (surfaceOnly && body::isFeatureSuperior(generic().regions[v])) continue;
+    sum += cp[v].distance;
+    ++count;
+  }
+  if (getenv("REFINE_DEBUG")) {
+    double worst = 0;
+    std::size_t wv = 0;
+    for (std::size_t v = 0; v < cp.size(); ++v)
+      if (cp[v].distance > worst) {
+        worst = cp[v].distance;
+        wv = v;
+      }
+    std::printf("worst %g at v %zu seg %s region %s prov %s\n", worst, wv,
+                std::string(hanim::joints()[generic().grid[wv].segment].segment).c_str(),
+                body::regionName(generic().regions[wv]), avatar::provenanceName(fitted.provenance[wv]));
+  }
+  return sum / static_cast<double>(count);
+}
+
+// Projection-only options (no alignment, no posture).
+RefineOptions projectionOnly() {
+  RefineOptions o;
+  o.similarityIterations = 0;
+  o.rigidIterations = 0;
+  o.correctPosture = false;
+  return o;
+}
+
+TEST(Refine, ReachesAScaledCopyOfTheGenericBody) {
+  Mesh scan = genericScan(0.0);
+  for (Vec3& p : scan.positions)
+    p *= 1.03;
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  EXPECT_GT(meanDistanceTo(fitted, scan), 0.005);
+  RefineOptions options;
+  options.alignMinScale = 0.9;  // the default trusts the photo clone's stature within 1 %
+  options.alignMaxScale = 1.1;
+  auto report = refineToScan(generic(), scan, {}, options, fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  EXPECT_NEAR(report->alignScale, 1.03, 0.005);
+  EXPECT_LT(meanDistanceTo(fitted, scan), 0.0005);
+  EXPECT_GT(report->scanShare, 0.7);
+  // Topology untouched, no triangle flipped against the generic body's orientation.
+  auto mesh = avatar::captureMesh(generic(), fitted);
+  ASSERT_TRUE(mesh);
+  ASSERT_EQ(mesh->triangles.size(), generic().skin.triangles.size());
+  std::size_t flipped = 0;
+  for (std::size_t t = 0; t < mesh->triangles.size(); ++t) {
+    EXPECT_EQ(mesh->triangles[t], generic().skin.triangles[t]);
+    if (triangleNormal(*mesh, t).dot(triangleNormal(generic().skin, t)) < 0) ++flipped;
+  }
+  EXPECT_EQ(flipped, 0u);
+  EXPECT_TRUE(avatar::checkFitted(generic(), fitted));
+}
+
+TEST(Refine, ProjectionLandsOnAnInflatedScan) {
+  const Mesh scan = genericScan(0.005);
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  auto report = refineToScan(generic(), scan, {}, projectionOnly(), fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  EXPECT_LT(meanDistanceTo(fitted, scan, true), 0.0005);  // feature regions refuse 5 mm moves
+  EXPECT_NEAR(report->initialDistanceMean, 0.005, 0.001);
+  EXPECT_LT(report->scanDistanceMean, 0.001);
+}
+
+TEST(Refine, HoleKeepsPhotoShapeAndBlendsSmoothly) {
+  const Mesh full = genericScan(0.006);
+  // A 7 cm hole on the front of the chest.
+  const Vec3 centre(0.06, 1.30, 0.11);
+  const Mesh scan = filterTriangles(full, [&](std::size_t t) {
+    const Tri& tri = full.triangles[t];
+    const Vec3 c = (full.positions[tri[0]] + full.positions[tri[1]] + full.positions[tri[2]]) / 3.0;
+    return (c - centre).norm() > 0.07;
+  });
+  ASSERT_LT(scan.triangles.size(), full.triangles.size());
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  auto report = refineToScan(generic(), scan, {}, projectionOnly(), fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  auto pos = avatar::capturePositions(generic(), fitted);
+  ASSERT_TRUE(pos);
+  const auto& rest = generic().skin.positions;
+  const std::vector<Vec3f> normals = computeVertexNormals(generic().skin);
+  std::size_t inHole = 0, notScan = 0;
+  double worstStep = 0;
+  for (std::size_t v = 0; v < rest.size(); ++v) {
+    if ((rest[v] - centre).norm() < 0.04) {
+      ++inHole;
+      if (fitted.provenance[v] != avatar::Provenance::kScan) ++notScan;
+    }
+  }
+  for (const Tri& t : generic().skin.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+      if ((rest[a] - centre).norm() > 0.12) continue;  // the hole and its surroundings
+      // Offset along the normal: a step between neighbours is a jump of that offset.
+      const double oa = ((*pos)[a] - rest[a]).dot(normals[a].cast<double>());
+      const double ob = ((*pos)[b] - rest[b]).dot(normals[b].cast<double>());
+      const double step = std::abs(oa - ob);
+      if (step > worstStep && getenv("REFINE_DEBUG"))
+        std::printf("step %g at %u seg %s c %d prov %s / %s\n", step, a,
+                    std::string(hanim::joints()[generic().grid[a].segment].segment).c_str(),
+                    generic().grid[a].contour, avatar::provenanceName(fitted.provenance[a]),
+                    avatar::provenanceName(fitted.provenance[b]));
+      worstStep = std::max(worstStep, step);
+    }
+  }
+  ASSERT_GT(inHole, 5u);
+  EXPECT_EQ(notScan, inHole);   // nothing in the hole claims to come from the scan
+  EXPECT_LT(worstStep, 0.001);  // the offset from the photo shape changes by < 1 mm between neighbours
+  EXPECT_GT(report->blendedShare, 0.0);
+}
+
+TEST(Refine, ArmVerticesNeverLandOnTheTorso) {
+  // The inner faces of the arms are missing, so their normals reach the torso; the segment gate refuses.
+  const Mesh full = genericScan(0.0);
+  const int lUpper = *hanim::segmentIndex("l_upperarm"), lFore = *hanim::segmentIndex("l_forearm");
+  const int rUpper = *hanim::segmentIndex("r_upperarm"), rFore = *hanim::segmentIndex("r_forearm");
+  auto isArm = [&](int s) { return s == lUpper || s == lFore || s == rUpper || s == rFore; };
+  std::vector<int> torso;
+  for (const char* name : {"pelvis", "l5", "l3", "l1", "t10", "t6", "t1", "c4", "c2", "skull"})
+    torso.push_back(*hanim::segmentIndex(name));
+  auto isTorso = [&](int s) { return std::find(torso.begin(), torso.end(), s) != torso.end(); };
+  const Mesh scan = filterTriangles(full, [&](std::size_t t) {
+    if (!isArm(full.triangleGroup[t])) return true;
+    const Vec3 n = triangleNormal(full, t);
+    const Tri& tri = full.triangles[t];
+    const double x = full.positions[tri[0]].x();
+    return !(x > 0 ? n.x() < -0.3 : n.x() > 0.3);  // drop faces looking at the torso
+  });
+  RefineOptions options = projectionOnly();
+  options.maxDistance = 0.08;  // far enough to reach the torso from the inner arm
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  auto report = refineToScan(generic(), scan, {}, options, fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  auto pos = avatar::capturePositions(generic(), fitted);
+  ASSERT_TRUE(pos);
+  auto caster = RayCaster::build(scan);
+  ASSERT_TRUE(caster);
+  std::size_t armOnScan = 0, onTorso = 0;
+  for (std::size_t v = 0; v < pos->size(); ++v) {
+    const body::VertexGrid& g = generic().grid[v];
+    if (!isArm(g.segment) || g.contour < 2 || fitted.provenance[v] != avatar::Provenance::kScan) continue;
+    ++armOnScan;
+    const ClosestPoint c = caster->closestPoint((*pos)[v].cast<float>(), 0.05f);
+    if (c.found() && isTorso(scan.triangleGroup[c.triangle])) {
+      ++onTorso;
+      if (getenv("REFINE_DEBUG"))
+        std::printf("arm %zu seg %d c %d on %d\n", v, g.segment, g.contour, scan.triangleGroup[c.triangle]);
+    }
+  }
+  EXPECT_GT(armOnScan, 100u);
+  EXPECT_EQ(onTorso, 0u);
+  EXPECT_GT(report->refusedSegment + report->refusedNormal, 0u);
+}
+
+TEST(Refine, FeatureRegionsKeepPhotoShape) {
+  // Scan 3 mm outside the body, with the inner feature vertices (two rings inside their region) pushed 8 mm
+  // further, and confidence 0.6 everywhere (below the feature threshold).
+  Mesh scan = genericScan(0.003);
+  const std::vector<Vec3f> n = computeVertexNormals(generic().skin);
+  const auto nb = vertexNeighbours(scan.positions.size(), generic().skin.triangles);
+  std::vector<std::uint8_t> inner(scan.positions.size(), 0);
+  for (std::size_t v = 0; v < scan.positions.size(); ++v) {
+    if (!body::isFeatureSuperior(generic().regions[v])) continue;
+    bool ok = true;
+    for (std::uint32_t u : nb[v]) {
+      if (!body::isFeatureSuperior(generic().regions[u])) ok = false;
+      for (std::uint32_t w : nb[u])
+        if (!body::isFeatureSuperior(generic().regions[w])) ok = false;
+    }
+    inner[v] = ok ? 1 : 0;
+  }
+  for (std::size_t v = 0; v < scan.positions.size(); ++v)
+    if (inner[v]) scan.positions[v] += 0.008 * n[v].cast<double>();
+  const std::vector<float> confidence(scan.positions.size(), 0.6f);
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  auto report = refineToScan(generic(), scan, confidence, projectionOnly(), fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  auto pos = avatar::capturePositions(generic(), fitted);
+  ASSERT_TRUE(pos);
+  // Shape kept: the displacement of an inner feature vertex is the mean of its neighbours' (a smooth field
+  // carried in from the surrounding skin), never the 8 mm bump.
+  std::size_t features = 0, kept = 0;
+  double worstRough = 0, meanAlong = 0;
+  for (std::size_t v = 0; v < pos->size(); ++v) {
+    if (!inner[v]) continue;
+    ++features;
+    if (fitted.provenance[v] == avatar::Provenance::kFeature) ++kept;
+    const Vec3 d = (*pos)[v] - generic().skin.positions[v];
+    Vec3 around = Vec3::Zero();
+    for (std::uint32_t u : nb[v])
+      around += (*pos)[u] - generic().skin.positions[u];
+    around /= static_cast<double>(nb[v].size());
+    worstRough = std::max(worstRough, (d - around).norm());
+    meanAlong += d.dot(n[v].cast<double>());
+  }
+  ASSERT_GT(features, 100u);
+  meanAlong /= static_cast<double>(features);
+  EXPECT_EQ(kept, features);
+  EXPECT_LT(worstRough, 0.0005);
+  EXPECT_LT(meanAlong, 0.005);  // about the 3 mm of the surrounding skin, not 11 mm
+  EXPECT_GT(report->scanShare, 0.5);
+}
+
+TEST(Refine, RefusesBadInput) {
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  const Mesh empty;
+  EXPECT_FALSE(refineToScan(generic(), empty, {}, RefineOptions{}, fitted));
+  const Mesh scan = genericScan(0.0);
+  const std::vector<float> wrongSize(3, 1.0f);
+  auto r = refineToScan(generic(), scan, wrongSize, RefineOptions{}, fitted);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message().find("confidence"), std::string::npos);
+  RefineOptions bad;
+  bad.maxDistance = -1;
+  EXPECT_FALSE(refineToScan(generic(), scan, {}, bad, fitted));
+}
+
+TEST(Refine, ConfigRoundTrip) {
+  const ConfigSchema schema = refineConfigSchema();
+  auto config =
+      Config::parse("fitting:\n  refine:\n    max_distance: 0.03\n    enabled: false\n", "test", schema);
+  ASSERT_TRUE(config) << config.error().toString();
+  auto options = refineOptionsFromConfig(*config);
+  ASSERT_TRUE(options) << options.error().toString();
+  EXPECT_DOUBLE_EQ(options->maxDistance, 0.03);
+  EXPECT_FALSE(options->enabled);
+  EXPECT_EQ(options->projectionRounds, RefineOptions{}.projectionRounds);
+  EXPECT_FALSE(Config::parse("fitting:\n  refine:\n    max_distance: -2\n", "test", schema));
+}
+
+}  // namespace
+}  // namespace station::refine
