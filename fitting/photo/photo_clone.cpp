@@ -1,0 +1,316 @@
+// photoClone: silhouettes -> features (with operator overrides) -> posture -> rough fit -> fine contour
+// fit -> face refinement -> texture.
+#include "fitting/photo/photo_clone.h"
+
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "core/log.h"
+#include "fitting/hanim/hanim.h"
+#include "fitting/photo/plane_features.h"
+#include "fitting/photo/shape_fit.h"
+#include "fitting/photo/silhouette.h"
+#include "fitting/photo/texture.h"
+
+namespace station::photo {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// The plane region of each kind of view.
+PlaneMask planeFor(const ImageGray8& mask, const CameraModel& cam, bool side, double step) {
+  if (side) return resampleMask(mask, cam, 2, 0.0, -0.8, 0.8, -0.05, 2.3, step);
+  return resampleMask(mask, cam, 0, 0.0, -1.2, 1.2, -0.05, 2.3, step);
+}
+
+// Plane point (h, y) -> pixel of the view.
+Eigen::Vector2d toPixel(const CameraModel& cam, const PlaneMask& plane, const Eigen::Vector2d& hy) {
+  auto p = cam.project(plane.world(hy.x(), hy.y()));
+  return p ? *p : Eigen::Vector2d(-1, -1);
+}
+
+// Pixel -> plane point: the camera ray through the pixel meets the plane.
+std::optional<Eigen::Vector2d> toPlane(const CameraModel& cam, const PlaneMask& plane,
+                                       const Eigen::Vector2d& px) {
+  const Eigen::Vector3d o = cam.centreWorld(), d = cam.rayWorld(px);
+  const int k = plane.axis == 0 ? 2 : 0;
+  if (std::abs(d[k]) < 1e-9) return std::nullopt;
+  const double t = (plane.offset - o[k]) / d[k];
+  if (t <= 0) return std::nullopt;
+  const Eigen::Vector3d p = o + t * d;
+  return plane.axis == 0 ? Eigen::Vector2d(p.x(), p.y()) : Eigen::Vector2d(p.z(), p.y());
+}
+
+// Plane features -> pixel features of a view, then operator points replace them (and come back as plane
+// features, so the fit uses what the operator placed).
+std::vector<PlaneFeature> mergeView(const std::string& view, const CameraModel& cam, const PlaneMask& plane,
+                                    const std::vector<PlaneFeature>& detected, const Features* op,
+                                    Features& out) {
+  ViewFeatures& vf = out.view(view);
+  std::vector<PlaneFeature> merged = detected;
+  for (const PlaneFeature& f : detected)
+    vf.set({f.name, toPixel(cam, plane, f.hy), f.confidence, FeatureSource::kAuto});
+  const ViewFeatures* ov = op ? op->find(view) : nullptr;
+  if (!ov) return merged;
+  for (const FeaturePoint& p : ov->points) {
+    if (p.source != FeatureSource::kOperator) continue;
+    auto hy = toPlane(cam, plane, p.pixel);
+    if (!hy) continue;
+    vf.set({p.name, p.pixel, 1.0, FeatureSource::kOperator});
+    bool found = false;
+    for (PlaneFeature& f : merged) {
+      if (f.name == p.name) {
+        f.hy = *hy;
+        f.confidence = 1.0;
+        found = true;
+      }
+    }
+    if (!found) merged.push_back({p.name, *hy, 1.0});
+  }
+  return merged;
+}
+
+Mesh skinMesh(const body::GenericBody& generic, std::vector<Vec3> positions) {
+  Mesh m;
+  m.positions = std::move(positions);
+  m.triangles = generic.skin.triangles;
+  return m;
+}
+
+const int kTrunk[] = {1, 14, 15, 16, 17, 18, 19, 20, 21, 22};
+// Legs and feet: nothing else sticks out beside them, so a farther edge is still theirs.
+const int kLegs[] = {2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13};
+// Arms are fitted in the front view only: in the side views they lie over the torso.
+const int kArms[] = {25, 26, 49, 50};
+const int kHead[] = {22};
+
+}  // namespace
+
+std::string canonicalViewName(const std::string& name) {
+  static const std::map<std::string, std::string> names = {
+      {"front", "front"},        {"body_front", "front"}, {"back", "back"},
+      {"body_back", "back"},     {"left", "left"},        {"body_left", "left"},
+      {"right", "right"},        {"body_right", "right"}, {"face_front", "face_front"},
+      {"face_side", "face_side"}};
+  auto it = names.find(name);
+  return it == names.end() ? std::string() : it->second;
+}
+
+Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<const PhotoView> views,
+                                    const PhotoOptions& options, const Features* operatorFeatures) {
+  const auto t0 = Clock::now();
+  PhotoCloneResult result;
+  if (generic.skin.positions.empty() || generic.jointCentres.size() != 71)
+    return Error(ErrorCode::kInvalidArgument, "photo-cloning: the generic body is empty or not LOA 2");
+  std::map<std::string, const PhotoView*> byName;
+  for (const PhotoView& v : views) {
+    const std::string c = canonicalViewName(v.name);
+    if (c.empty()) {
+      result.warnings.push_back("photo view '" + v.name +
+                                "': unknown view name, ignored (use front, back, left, "
+                                "right, face_front, face_side)");
+      continue;
+    }
+    if (byName.count(c))
+      return Error(ErrorCode::kInvalidArgument, "photo view '" + v.name + "': a second '" + c + "' view");
+    byName[c] = &v;
+  }
+  if (!byName.count("front"))
+    return Error(ErrorCode::kNotFound, "photo-cloning needs the 'front' view (body_front camera)");
+  if (!byName.count("left") && !byName.count("right"))
+    return Error(ErrorCode::kNotFound, "photo-cloning needs a side view ('left' or 'right')");
+  // 1. Silhouettes.
+  std::map<std::string, ViewSilhouette> sil;
+  for (const auto& [name, view] : byName) {
+    const ViewKind kind = name.rfind("face_", 0) == 0 ? ViewKind::kFace : ViewKind::kBody;
+    auto s = extractSilhouette(*view, name, kind, options, result.warnings);
+    if (!s) {
+      if (kind == ViewKind::kFace || name == "back") {
+        result.warnings.push_back(s.error().message() + " (view not used)");
+        continue;
+      }
+      return s.error();
+    }
+    sil[name] = std::move(*s);
+  }
+  result.timings.silhouettes = msSince(t0);
+  const auto t1 = Clock::now();
+  // 2. Features on the world planes.
+  const std::string sideName = sil.count("left") ? "left" : (sil.count("right") ? "right" : "");
+  if (sideName.empty()) return Error(ErrorCode::kNotFound, "photo-cloning: no usable side view");
+  const CameraModel& frontCam = byName["front"]->camera;
+  const CameraModel& sideCam = byName[sideName]->camera;
+  const double step = options.planeCellMetres;
+  const PlaneMask frontPlane = planeFor(sil["front"].mask, frontCam, false, step);
+  const PlaneMask sidePlane = planeFor(sil[sideName].mask, sideCam, true, step);
+  std::vector<PlaneFeature> pF = detectFrontFeatures(frontPlane);
+  if (pF.empty())
+    return Error(ErrorCode::kNotFound,
+                 "photo view 'front': the silhouette is not where the visitor should "
+                 "stand (check the front camera calibration)");
+  pF = mergeView("front", frontCam, frontPlane, pF, operatorFeatures, result.features);
+  std::vector<PlaneFeature> pS = detectSideFeatures(sidePlane, pF);
+  pS = mergeView(sideName, sideCam, sidePlane, pS, operatorFeatures, result.features);
+  if (sil.count("back")) {
+    const PlaneMask backPlane = planeFor(sil["back"].mask, byName["back"]->camera, false, step);
+    mergeView("back", byName["back"]->camera, backPlane, detectFrontFeatures(backPlane), operatorFeatures,
+              result.features);
+  }
+  // Views swapped: the front silhouette must be wider than the side one at the armpits.
+  {
+    const PlaneFeature *la = findFeature(pF, "l_armpit"), *ra = findFeature(pF, "r_armpit");
+    const PlaneFeature *ch = findFeature(pS, "chest"), *bk = findFeature(pS, "back");
+    if (la && ra && ch && bk) {
+      const double width = std::abs(la->hy.x() - ra->hy.x()), depth = std::abs(ch->hy.x() - bk->hy.x());
+      // The whole silhouettes too (hands held forward can make the side deeper at the chest).
+      auto extent = [](const PlaneMask& m) {
+        int lo = m.cols, hi = -1;
+        for (int r = 0; r < m.rows; ++r)
+          for (int c = 0; c < m.cols; ++c)
+            if (m.at(c, r)) {
+              lo = std::min(lo, c);
+              hi = std::max(hi, c);
+            }
+        return hi >= lo ? (hi - lo + 1) * m.step : 0.0;
+      };
+      if (width < depth && extent(frontPlane) < extent(sidePlane)) {
+        return Error(ErrorCode::kInvalidArgument,
+                     "photo views '" + byName["front"]->name + "' and '" + byName[sideName]->name +
+                         "' look swapped: the front silhouette is narrower at the chest (" +
+                         std::to_string(width) + " m) than the side one (" + std::to_string(depth) +
+                         " m); check which camera is which");
+      }
+    }
+  }
+  result.timings.features = msSince(t1);
+  const auto t2 = Clock::now();
+  // 3. Posture: limb angles of the photo minus those of the generic body posed with the first estimate.
+  const LimbAngles photoAngles = limbAngles(pF);
+  const std::vector<Vec3>& J = generic.jointCentres;
+  auto jointAngle = [&](int a, int b, int s) {
+    return std::atan2(s * (J[b].x() - J[a].x()), J[a].y() - J[b].y()) * 180.0 / M_PI;
+  };
+  Posture posture;
+  auto orZero = [](bool ok, double v) { return ok ? v : 0.0; };
+  posture.lShoulderAbductionDeg = orZero(photoAngles.lArmValid, photoAngles.lArm - jointAngle(25, 27, 1));
+  posture.rShoulderAbductionDeg = orZero(photoAngles.rArmValid, photoAngles.rArm - jointAngle(49, 51, -1));
+  posture.lHipAbductionDeg = orZero(photoAngles.lLegValid, photoAngles.lLeg - jointAngle(2, 4, 1));
+  posture.rHipAbductionDeg = orZero(photoAngles.rLegValid, photoAngles.rLeg - jointAngle(8, 10, -1));
+  std::vector<PlaneFeature> gF, gS;
+  // Elbow flexion: how far the hands stick out forward in the side view, photo against generic.
+  const double forearm = (J[26] - J[37]).norm();
+  const PlaneFeature* handP = findFeature(pS, "hand_front");
+  const int kPostureIterations = 4;
+  for (int iteration = 0; iteration < kPostureIterations; ++iteration) {
+    avatar::FittedBody posed = avatar::genericFitted(generic);
+    posed.pose = poseFromPosture(posture);
+    STATION_ASSIGN_OR_RETURN(std::vector<Vec3> cap, avatar::capturePositions(generic, posed));
+    const Mesh mesh = skinMesh(generic, std::move(cap));
+    gF = detectFrontFeatures(planeFor(meshSilhouette(mesh, frontCam), frontCam, false, step));
+    gS = detectSideFeatures(planeFor(meshSilhouette(mesh, sideCam), sideCam, true, step), gF);
+    if (iteration == kPostureIterations - 1) break;
+    const LimbAngles g = limbAngles(gF);
+    const PlaneFeature* handG = findFeature(gS, "hand_front");
+    if (handP && handG) {
+      const double flex = posture.lElbowFlexionDeg * M_PI / 180.0;
+      const double s = std::clamp(std::sin(flex) + (handP->hy.x() - handG->hy.x()) / forearm, 0.0, 0.98);
+      posture.lElbowFlexionDeg = posture.rElbowFlexionDeg = std::asin(s) * 180.0 / M_PI;
+    }
+    auto correct = [](double& v, bool ok1, double p, bool ok2, double q) {
+      // Damped and bounded: a detection that jumps between iterations must not run the pose away.
+      if (ok1 && ok2) v = std::clamp(v + std::clamp(0.8 * (p - q), -15.0, 15.0), -20.0, 120.0);
+    };
+    // The outward elbow bend (lBend) is measured but not applied: on the flexed MakeHuman arms the front-view
+    // wrist feature is not stable enough for it (it drove the bend the wrong way).
+    correct(posture.lShoulderAbductionDeg, photoAngles.lArmValid, photoAngles.lArm, g.lArmValid, g.lArm);
+    correct(posture.rShoulderAbductionDeg, photoAngles.rArmValid, photoAngles.rArm, g.rArmValid, g.rArm);
+    correct(posture.lHipAbductionDeg, photoAngles.lLegValid, photoAngles.lLeg, g.lLegValid, g.lLeg);
+    correct(posture.rHipAbductionDeg, photoAngles.rLegValid, photoAngles.rLeg, g.rLegValid, g.rLeg);
+  }
+  // 4. Rough fit (per-part scaling from the matched features), then the fine contour fit.
+  if (logger("photo")->should_log(spdlog::level::debug)) {
+    for (const PlaneFeature& f : pF) {
+      const PlaneFeature* g = findFeature(gF, f.name);
+      logger("photo")->debug("front {:<12} photo {:.3f} {:.3f} generic {:.3f} {:.3f}", f.name, f.hy.x(),
+                             f.hy.y(), g ? g->hy.x() : 0.0, g ? g->hy.y() : 0.0);
+    }
+    for (const PlaneFeature& f : pS) {
+      const PlaneFeature* g = findFeature(gS, f.name);
+      logger("photo")->debug("side  {:<12} photo {:.3f} {:.3f} generic {:.3f} {:.3f}", f.name, f.hy.x(),
+                             f.hy.y(), g ? g->hy.x() : 0.0, g ? g->hy.y() : 0.0);
+    }
+  }
+  avatar::FittedBody fitted = roughFit(generic, posture, gF, gS, pF, pS);
+  STATION_ASSIGN_OR_RETURN(std::vector<Vec3> capture, avatar::capturePositions(generic, fitted));
+  const FitView front{&frontCam, &sil["front"].mask};
+  FitView left, right;
+  if (sil.count("left")) left = {&byName["left"]->camera, &sil["left"].mask};
+  if (sil.count("right")) right = {&byName["right"]->camera, &sil["right"].mask};
+  auto yRange = [](const std::vector<Vec3>& P) {
+    double lo = 1e9, hi = -1e9;
+    for (const Vec3& p : P) {
+      lo = std::min(lo, p.y());
+      hi = std::max(hi, p.y());
+    }
+    return std::pair<double, double>(lo, hi);
+  };
+  logger("photo")->debug("rough fit: y range {:.3f} .. {:.3f}, root {:.3f} {:.3f} {:.3f}",
+                         yRange(capture).first, yRange(capture).second, fitted.pose.rootTranslation.x(),
+                         fitted.pose.rootTranslation.y(), fitted.pose.rootTranslation.z());
+  // The torso in the side views: hands held forward and the arms lie next to it, so a nearer bound.
+  FitView leftTrunk = left, rightTrunk = right;
+  leftTrunk.occlusionFactor = rightTrunk.occlusionFactor = std::min(options.occlusionFactor, 1.5);
+  fitContours(generic, kTrunk, front, leftTrunk, rightTrunk, options, capture);
+  PhotoOptions legOptions = options;
+  legOptions.occlusionFactor = std::max(options.occlusionFactor, 2.2);
+  fitContours(generic, kLegs, front, left, right, legOptions, capture);
+  fitContours(generic, kArms, front, FitView{}, FitView{}, options, capture);
+  logger("photo")->debug("fine fit: y range {:.3f} .. {:.3f}", yRange(capture).first, yRange(capture).second);
+  result.timings.shape = msSince(t2);
+  // 5. Face: the head contours again with the face cameras (higher resolution), profile features.
+  const auto t3 = Clock::now();
+  if (options.fitFace && sil.count("face_front") && sil.count("face_side")) {
+    const FitView ff{&byName["face_front"]->camera, &sil["face_front"].mask};
+    const FitView fs{&byName["face_side"]->camera, &sil["face_side"].mask};
+    PhotoOptions faceOptions = options;
+    faceOptions.occlusionFactor =
+        std::min(options.occlusionFactor, 1.45);  // hair, ears and shoulders are near
+    fitContours(generic, kHead, ff, fs, fs, faceOptions, capture);
+    const CameraModel& fsCam = byName["face_side"]->camera;
+    const PlaneMask profile = resampleMask(sil["face_side"].mask, fsCam, 2, 0.0, -0.25, 0.3, 1.2, 2.1, 0.001);
+    const PlaneFeature* neck = findFeature(pF, "neck_l");
+    mergeView("face_side", fsCam, profile, detectProfileFeatures(profile, neck ? neck->hy.y() : 1.5),
+              operatorFeatures, result.features);
+  }
+  result.timings.face = msSince(t3);
+  STATION_ASSIGN_OR_RETURN(fitted.restPositions, avatar::restFromCapture(generic, fitted, capture));
+  STATION_TRY(placeLimbJoints(generic, fitted, capture));
+  // Skeleton and posture into the features.
+  STATION_ASSIGN_OR_RETURN(std::vector<Vec3> joints, avatar::captureJointCentres(fitted));
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    result.features.skeleton.push_back({std::string(hanim::joints()[j].name), joints[j]});
+  result.features.posture = posture;
+  // 6. Texture.
+  const auto t4 = Clock::now();
+  if (options.texture) {
+    Mesh mesh = skinMesh(generic, capture);
+    mesh.normals = computeVertexNormals(mesh);
+    std::vector<TextureView> tv;
+    for (const auto& [name, s] : sil)
+      tv.push_back({&byName[name]->camera, &byName[name]->image, &s.mask});
+    STATION_ASSIGN_OR_RETURN(result.texture,
+                             bakeTexture(generic, mesh, tv, options.textureSize, options.minViewCosine));
+  }
+  result.timings.texture = msSince(t4);
+  for (auto& [name, s] : sil)
+    result.silhouettes.push_back(std::move(s));
+  result.body = std::move(fitted);
+  result.timings.total = msSince(t0);
+  return result;
+}
+
+}  // namespace station::photo

@@ -1,0 +1,58 @@
+#pragma once
+// Feature detection on silhouettes resampled onto a world plane through the visitor (front/back views:
+// the plane z = offset, horizontal coordinate h = world x; side views: the plane x = offset, h = world z).
+// Working in world units makes the rules independent of the camera and lets the same detector run on
+// the photo and on the posed generic body, so the two sets of features correspond point by point.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/image.h"
+
+namespace station::photo {
+
+// A mask on a world plane; row 0 is the lowest y.
+struct PlaneMask {
+  int axis = 0;           // 0: h = world x (plane z = offset); 2: h = world z (plane x = offset)
+  double offset = 0.0;    // plane position along the other horizontal axis, metres
+  double h0 = 0, y0 = 0;  // lower-left corner of cell (0, 0), metres
+  double step = 0.004;    // cell size, metres
+  int cols = 0, rows = 0;
+  std::vector<std::uint8_t> cells;  // row-major, 1 = inside
+  bool at(int c, int r) const { return c >= 0 && r >= 0 && c < cols && r < rows && cells[r * cols + c]; }
+  double hOf(int c) const { return h0 + (c + 0.5) * step; }
+  double yOf(int r) const { return y0 + (r + 0.5) * step; }
+  int colOf(double h) const;
+  int rowOf(double y) const;
+  Eigen::Vector3d world(double h, double y) const;
+};
+
+// Samples a full-resolution mask at the projections of the cells of a plane region.
+PlaneMask resampleMask(const ImageGray8& mask, const CameraModel& camera, int axis, double offset,
+                       double hMin, double hMax, double yMin, double yMax, double step);
+
+// A feature on the plane: (h, y) in metres.
+struct PlaneFeature {
+  std::string name;
+  Eigen::Vector2d hy = Eigen::Vector2d::Zero();
+  double confidence = 0.0;
+};
+
+// Front/back silhouette features: top_of_head, neck_l/neck_r, l_/r_acromion, l_/r_armpit, l_/r_elbow,
+// l_/r_wrist, l_/r_fingertip, l_/r_arm_axis_top/_bottom (ends of the arm's centreline fit), waist_l/waist_r,
+// hip_l/hip_r, crotch, l_/r_thigh, l_/r_knee, l_/r_ankle, sole. l_ is the visitor's left (+x). Empty when the
+// mask is empty.
+std::vector<PlaneFeature> detectFrontFeatures(const PlaneMask& mask);
+// Side silhouette features (h = z, front is +z): top_of_head, neck_front/neck_back, chin, nose_tip, chest,
+// back, belly, buttock, heel, toe_tip, hand_front (most forward point at the hands' height). Heights of the
+// front features guide the search bands.
+std::vector<PlaneFeature> detectSideFeatures(const PlaneMask& mask, const std::vector<PlaneFeature>& front);
+// Face profile features on the face_side view (h = z): forehead, nose_tip, lips, chin, neck_front.
+std::vector<PlaneFeature> detectProfileFeatures(const PlaneMask& mask, double neckY);
+
+// The feature with this name, or nullptr.
+const PlaneFeature* findFeature(const std::vector<PlaneFeature>& features, const std::string& name);
+
+}  // namespace station::photo

@@ -1,0 +1,56 @@
+#pragma once
+// Shape of photo-cloning: posture from the features, rough per-part scaling of the generic body from
+// matched features (photo vs the posed generic body seen by the same cameras), and the fine fit of every
+// contour to the silhouette edges in the front and side views.
+
+#include <span>
+#include <vector>
+
+#include "fitting/avatar/avatar.h"
+#include "fitting/photo/features.h"
+#include "fitting/photo/photo_clone.h"
+#include "fitting/photo/plane_features.h"
+
+namespace station::photo {
+
+// One calibrated view with its silhouette, for fitting.
+struct FitView {
+  const CameraModel* camera = nullptr;
+  const ImageGray8* mask = nullptr;
+  double occlusionFactor = 0.0;  // > 0: overrides PhotoOptions::occlusionFactor for this view
+};
+
+// The pose of the generic skeleton for a posture (shoulders, elbows, hips), root translation zero.
+animation::Pose poseFromPosture(const Posture& posture);
+
+// Posture angles measured on front features (plane coordinates): arm angle along the arm axis line and leg
+// angle thigh -> ankle from the vertical, degrees (left/right of the visitor, + = away from the body).
+struct LimbAngles {
+  double lArm = 0, rArm = 0, lLeg = 0, rLeg = 0;
+  double lBend = 0, rBend = 0;  // forearm angle minus upper-arm angle (+ = outward), degrees
+  bool lArmValid = false, rArmValid = false, lLegValid = false, rLegValid = false;
+};
+LimbAngles limbAngles(const std::vector<PlaneFeature>& front);
+
+// Rough fit: the generic rest shape and joints scaled per part so that the features of the posed generic
+// body (`genericFront`, `genericSide`) move onto the photo's (`photoFront`, `photoSide`). Returns the
+// FittedBody with the posture's pose and the root translation that puts the body where the photo shows it.
+avatar::FittedBody roughFit(const body::GenericBody& generic, const Posture& posture,
+                            const std::vector<PlaneFeature>& genericFront,
+                            const std::vector<PlaneFeature>& genericSide,
+                            const std::vector<PlaneFeature>& photoFront,
+                            const std::vector<PlaneFeature>& photoSide);
+
+// Puts the knees at the centres of their boundary rings of
+// the fitted rest shape and recomputes the rest shape from `capture` (which stays where the photos say).
+Status placeLimbJoints(const body::GenericBody& generic, avatar::FittedBody& fitted,
+                       std::span<const Vec3> capture);
+
+// Fine fit: moves capture positions so every contour of `segments` matches the silhouette extents in the
+// views (left views used for segments at x >= 0, right views for x < 0; `views` = {front, left, right},
+// entries may be null). Scales each contour in its plane, separately on both sides of its centre.
+void fitContours(const body::GenericBody& generic, std::span<const int> segments, const FitView& front,
+                 const FitView& left, const FitView& right, const PhotoOptions& options,
+                 std::vector<Vec3>& capture);
+
+}  // namespace station::photo

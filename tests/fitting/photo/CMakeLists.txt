@@ -1,0 +1,8 @@
+station_test(NAME photo_test LABEL fitting
+  SOURCES photo_clone_test.cpp
+  DEPS station::photo station::sim station::render)
+# Quality/speed benchmark over the MakeHuman bodies (writes JSON + PNG); not a ctest.
+add_executable(photo_bench photo_bench.cpp)
+target_link_libraries(photo_bench PRIVATE station::photo station::sim station::render station::raycast station_test_support
+                                          nlohmann_json::nlohmann_json)
+station_target_settings(photo_bench)
