@@ -1,6 +1,6 @@
 # The embedded default (`station run` with no config, and `make demo`): a simulated booth with the built-in
 # visitor body, so no data file is needed. Eight towers of two structured-light range heads and six
-# cameras; the visitor stands in a light A-pose with one elbow bent.
+# cameras; the visitor stands in an A-pose (arms 35 degrees from the body).
 session:
   label: demo visitor
 sim:
@@ -10,9 +10,7 @@ sim:
     hair: true
     builtin:
       height: 1.70
-      arm_deg: 30
-    pose:
-      l_elbow: 15
+      arm_deg: 35
   rig:
     preset: towers8x2
   noise:

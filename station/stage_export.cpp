@@ -22,6 +22,23 @@ using nlohmann::json;
 
 namespace {
 
+// One vertex per triangle corner with the generic body's per-corner UVs, so a textured render has no
+// seams where a vertex sits on the border of two atlas rectangles.
+Mesh cornerUvMesh(const Mesh& mesh, const body::GenericBody& generic) {
+  Mesh out;
+  out.positions.reserve(3 * mesh.triangleCount());
+  for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+    const std::uint32_t base = static_cast<std::uint32_t>(out.positions.size());
+    for (int k = 0; k < 3; ++k) {
+      out.positions.push_back(mesh.positions[mesh.triangles[t][k]]);
+      out.normals.push_back(mesh.normals[mesh.triangles[t][k]]);
+      out.uvs.push_back(generic.cornerUvs[3 * t + k]);
+    }
+    out.triangles.emplace_back(base, base + 1, base + 2);
+  }
+  return out;
+}
+
 // Colours of the provenance debug export: scan green, blended yellow, photo blue, feature magenta.
 std::vector<Rgb8> provenanceColours(const avatar::FittedBody& fitted) {
   std::vector<Rgb8> out(fitted.provenance.size());
@@ -54,7 +71,7 @@ Status writePreviews(const StageContext& context, const body::GenericBody& gener
   const int h = static_cast<int>(config.getInt("report.render_height"));
   const SessionLayout& l = context.layout;
   STATION_ASSIGN_OR_RETURN(Mesh captured, avatar::captureMesh(generic, fitted));
-  STATION_ASSIGN_OR_RETURN(const ImageRgb8 avatarStrip, turntableStrip(captured, w, h, texture));
+  STATION_ASSIGN_OR_RETURN(const ImageRgb8 avatarStrip, turntableStrip(cornerUvMesh(captured, generic), w, h, texture));
   STATION_TRY(writePng(l.preview() / "avatar.png", avatarStrip));
   files["preview_avatar"] = "preview/avatar.png";
   Mesh heat = captured;

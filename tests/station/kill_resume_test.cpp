@@ -2,6 +2,7 @@
 // while resuming), `station resume ID` finishes it, and the avatar is the one an uninterrupted run makes.
 
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>

@@ -50,7 +50,7 @@ struct Session {
   fs::path sessions;
   CliRun result;
   std::string id;
-  fs::path s.dir() const { return sessions / id; }
+  fs::path dir() const { return sessions / id; }
 };
 
 void checkRunWritesEveryOutput(const Session& s) {

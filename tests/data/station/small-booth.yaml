@@ -8,7 +8,7 @@ sim:
     source: builtin
     builtin:
       height: 1.70
-      arm_deg: 30
+      arm_deg: 35
       grid: 0.02
   rig:
     preset: towers4x2
