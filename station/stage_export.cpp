@@ -71,7 +71,8 @@ Status writePreviews(const StageContext& context, const body::GenericBody& gener
   const int h = static_cast<int>(config.getInt("report.render_height"));
   const SessionLayout& l = context.layout;
   STATION_ASSIGN_OR_RETURN(Mesh captured, avatar::captureMesh(generic, fitted));
-  STATION_ASSIGN_OR_RETURN(const ImageRgb8 avatarStrip, turntableStrip(cornerUvMesh(captured, generic), w, h, texture));
+  STATION_ASSIGN_OR_RETURN(const ImageRgb8 avatarStrip,
+                           turntableStrip(cornerUvMesh(captured, generic), w, h, texture));
   STATION_TRY(writePng(l.preview() / "avatar.png", avatarStrip));
   files["preview_avatar"] = "preview/avatar.png";
   Mesh heat = captured;

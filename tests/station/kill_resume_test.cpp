@@ -1,8 +1,8 @@
 // Nothing captured is lost: a real `station run` process is killed with SIGKILL at random moments (also
 // while resuming), `station resume ID` finishes it, and the avatar is the one an uninterrupted run makes.
 
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>

@@ -121,27 +121,24 @@ void checkFitTakesTheOperatorsFeaturePoints(const Session& s) {
   auto text = readFile(s.dir() / "body" / "features.json");
   ASSERT_TRUE(text);
   json features = json::parse(*text);
-  // The operator drags the front view's top of head 40 px down (shorter visitor) and marks it as theirs.
+  // The operator lowers the crotch by 30 px in the front view and marks it as theirs: the legs get shorter.
   bool moved = false;
-  for (auto& view : features["views"]) {
-    if (view["view"] != "front") continue;
-    for (auto& p : view["points"]) {
-      if (p["name"] != "top_of_head") continue;
-      p["y"] = p["y"].get<double>() + 40.0;
-      p["source"] = "operator";
-      moved = true;
-    }
+  if (features["views"].contains("front") && features["views"]["front"].contains("crotch")) {
+    json& p = features["views"]["front"]["crotch"];
+    p["y"] = p["y"].get<double>() + 30.0;
+    p["source"] = "operator";
+    moved = true;
   }
-  ASSERT_TRUE(moved) << "features.json has no front top_of_head: " << text->substr(0, 400);
+  ASSERT_TRUE(moved) << "features.json has no front crotch: " << text->substr(0, 400);
   ASSERT_TRUE(writeFileAtomic(s.dir() / "body" / "features.json", features.dump(2)));
-  auto before = readMesh(s.dir() / "body" / "avatar_photo.ply");
-  ASSERT_TRUE(before);
+  auto kneeHeight = [&]() {  // rest centre of l_knee (joint 3) in fit.json
+    auto fit = readFile(s.dir() / "body" / "fit.json");
+    return fit ? json::parse(*fit)["rest_joint_centres"][3 * 3 + 1].get<double>() : 0.0;
+  };
+  const double before = kneeHeight();
   CliRun fit = run({"fit", s.id, "--sessions", s.sessions.string(), "--events", "quiet"});
   ASSERT_EQ(fit.code, kExitOk) << fit.err;
-  auto after = readMesh(s.dir() / "body" / "avatar_photo.ply");
-  ASSERT_TRUE(after);
-  EXPECT_LT(boundingBox(*after).max().y(), boundingBox(*before).max().y() - 0.01)
-      << "the operator's lower head top must make the photo clone shorter";
+  EXPECT_LT(kneeHeight(), before - 0.01) << "the operator's lower crotch must lower the knee";
   auto again = readFile(s.dir() / "body" / "features.json");
   ASSERT_TRUE(again);
   EXPECT_NE(again->find("operator"), std::string::npos) << "the operator's point is kept";
@@ -223,7 +220,8 @@ TEST(ConfigReadme, DocumentsEveryKey) {
   ASSERT_TRUE(readme) << "config/README.md is missing: run tools/gen-config-readme.sh";
   std::vector<std::string> missing;
   for (const ConfigKey& key : stationSchema().keys())
-    if (readme->find("`" + key.path + "`") == std::string::npos) missing.push_back(key.path);
+    if (key.type != ConfigType::kSection && readme->find("`" + key.path + "`") == std::string::npos)
+      missing.push_back(key.path);
   EXPECT_TRUE(missing.empty()) << missing.size()
                                << " keys not in config/README.md (run tools/gen-config-readme.sh), first: "
                                << (missing.empty() ? "" : missing.front());
