@@ -60,6 +60,10 @@ Result<std::string> embeddedViewer(const exporter::AvatarExport& avatar,
     if (!module) continue;
     imports += "['" + std::string(name) + "', 'data:text/javascript;base64," + base64(*module) + "'],";
   }
+  // X_ITE fetches a tangent generator (WebAssembly) for lit meshes: served from the page too.
+  std::string wasmUrl;
+  if (auto wasm = readFile(dir / "assets" / "lib" / "mikktspace_bg.wasm"))
+    wasmUrl = "data:application/wasm;base64," + base64(*wasm);
   const std::string shim =
       "<script>Object.defineProperty(document, 'currentScript', {configurable: true, get: () => ({src: "
       "document.location.href})});(() => {const set = Element.prototype.setAttribute;"
@@ -75,7 +79,9 @@ Result<std::string> embeddedViewer(const exporter::AvatarExport& avatar,
       "'Component' + "
       "suffix, document.location.href).href] = url; }"
       "const s = document.createElement('script'); s.type = 'importmap'; s.textContent = JSON.stringify(map);"
-      "document.head.appendChild(s);})();</script>";
+      "document.head.appendChild(s);const wasm = '" + wasmUrl + "';const fetch = window.fetch;"
+      "window.fetch = (input, init) => wasm && String(input?.url ?? input).endsWith('/mikktspace_bg.wasm') ? "
+      "fetch(wasm, init) : fetch(input, init);})();</script>";
   return shim + "<script>" + scriptSafe(*core) +
          "</script><script>delete document.currentScript;</script><script type=\"text/plain\" "
          "id=\"avatar-x3d\">" +
