@@ -71,8 +71,8 @@ Status writePreviews(const StageContext& context, const body::GenericBody& gener
   const int h = static_cast<int>(config.getInt("report.render_height"));
   const SessionLayout& l = context.layout;
   STATION_ASSIGN_OR_RETURN(Mesh captured, avatar::captureMesh(generic, fitted));
-  STATION_ASSIGN_OR_RETURN(const ImageRgb8 avatarStrip,
-                           turntableStrip(cornerUvMesh(captured, generic), w, h, texture));
+  const Mesh textured = cornerUvMesh(captured, generic);
+  STATION_ASSIGN_OR_RETURN(const ImageRgb8 avatarStrip, turntableStrip(textured, w, h, texture));
   STATION_TRY(writePng(l.preview() / "avatar.png", avatarStrip));
   files["preview_avatar"] = "preview/avatar.png";
   Mesh heat = captured;
@@ -117,7 +117,7 @@ Status writePreviews(const StageContext& context, const body::GenericBody& gener
       STATION_ASSIGN_OR_RETURN(const ImageRgb8 photo, acquisition::readRawPhoto(d, *shot));
       STATION_ASSIGN_OR_RETURN(const ImageRgb8 plateImage, acquisition::readRawPhoto(d, *plate));
       STATION_ASSIGN_OR_RETURN(const ImageRgb8 pair,
-                               besidePhoto(captured, d.calibration.camera, photo, plateImage, texture));
+                               besidePhoto(textured, d.calibration.camera, photo, plateImage, texture));
       const std::string name = "preview/beside_" + d.info.id + ".png";
       STATION_TRY(writePng(l.dir / name, pair));
       beside.push_back({{"view", d.info.id}, {"file", name}});
