@@ -161,6 +161,23 @@ std::string qualityTable(const json& fit, const json& fuse) {
 
 }  // namespace
 
+namespace {
+
+// measurementsJson's object {key: {iso, unit, value}} as the report's array of {key, iso_name, value, unit}.
+json measurementArray(const json& measurements) {
+  if (measurements.is_array()) return measurements;
+  json out = json::array();
+  if (!measurements.is_object()) return out;
+  for (const auto& [key, m] : measurements.items())
+    out.push_back({{"key", key},
+                   {"iso_name", m.value("iso", "")},
+                   {"value", m.value("value", 0.0)},
+                   {"unit", m.value("unit", "m")}});
+  return out;
+}
+
+}  // namespace
+
 Result<json> buildReportJson(const StageContext& context, const json& files) {
   const SessionLayout& l = context.layout;
   json capture = readStage(l, "capture"), fuse = readStage(l, "fuse"), fit = readStage(l, "fit");
@@ -193,7 +210,7 @@ Result<json> buildReportJson(const StageContext& context, const json& files) {
         {"working_cameras", capture.value("working_cameras", 0)}}},
       {"scan", fuse},
       {"fit", fit},
-      {"measurements", fit.value("measurements", json::array())},
+      {"measurements", measurementArray(fit.value("measurements", json()))},
       {"stages", stages},
       {"warnings", warnings},
       {"files", files}};

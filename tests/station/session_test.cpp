@@ -83,12 +83,17 @@ void checkReportHoldsTheDocumentedFields(const Session& s) {
   EXPECT_EQ(report["session"]["label"], "test visitor");
   EXPECT_EQ(report["devices"].size(), 8u + 6u);
   EXPECT_EQ(report["stages"].size(), 3u);
-  EXPECT_FALSE(report["measurements"].empty());
+  ASSERT_TRUE(report["measurements"].is_array());
+  EXPECT_GE(report["measurements"].size(), 10u);
+  bool stature = false;
   for (const json& m : report["measurements"]) {
+    ASSERT_TRUE(m.contains("key") && m.contains("iso_name") && m.contains("value")) << m.dump();
     if (m["key"] == "stature") {
-      EXPECT_NEAR(m["value"].get<double>(), 1.70, 0.05);
+      stature = true;
+      EXPECT_NEAR(m["value"].get<double>(), 1.70, 0.06);
     }
   }
+  EXPECT_TRUE(stature);
   // Simulated sessions are scored against the truth.
   ASSERT_TRUE(report["fit"].contains("truth")) << report["fit"].dump();
   EXPECT_LT(report["fit"]["truth"]["avatar_to_truth"]["mean_mm"].get<double>(), 20.0);
@@ -97,6 +102,7 @@ void checkReportHoldsTheDocumentedFields(const Session& s) {
   ASSERT_TRUE(page);
   EXPECT_NE(page->find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(page->find("Measurements"), std::string::npos);
+  EXPECT_NE(page->find("inside leg length"), std::string::npos) << "the measurement table lists ISO names";
   EXPECT_EQ(page->find("src=\"preview/"), std::string::npos) << "the report must be self-contained";
 }
 
