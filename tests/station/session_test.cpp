@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
-#include <regex>
+#include <cctype>
 #include <sstream>
 
 #include "core/fs.h"
@@ -33,9 +33,13 @@ std::string smallBooth() {
   return std::string(STATION_SOURCE_DIR) + "/tests/data/station/small-booth.yaml";
 }
 
+// The id in "session 20261213-120501-7f3a: exported" (std::regex is avoided: GCC 12 warns inside it).
 std::string sessionId(const std::string& out) {
-  std::smatch m;
-  if (std::regex_search(out, m, std::regex("session ([0-9]{8}-[0-9]{6}-[0-9a-f]{4})"))) return m[1];
+  for (std::size_t at = out.find("session "); at != std::string::npos; at = out.find("session ", at + 1)) {
+    const std::string id = out.substr(at + 8, 20);
+    if (id.size() == 20 && id[8] == '-' && id[15] == '-' && std::isdigit(static_cast<unsigned char>(id[0])))
+      return id;
+  }
   return "";
 }
 
