@@ -11,7 +11,7 @@ PACKAGES_FILE := .ci/debian-packages.txt
 
 .PHONY: demo test deps build release fuzz bench bench-session format format-check clean
 
-## demo: build the release binaries and run the most complete thing that works today.
+## demo: build the release binaries and run one whole simulated session (station run on config/demo.yaml).
 demo: release
 	@tools/demo.sh $(BUILD)/release
 
