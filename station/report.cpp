@@ -180,10 +180,10 @@ json measurementArray(const json& measurements) {
 
 Result<json> buildReportJson(const StageContext& context, const json& files) {
   const SessionLayout& l = context.layout;
-  json capture = readStage(l, "capture"), fuse = readStage(l, "fuse"), fit = readStage(l, "fit");
+  const json capture = readStage(l, "capture"), fuse = readStage(l, "fuse"), fit = readStage(l, "fit");
   json stages = json::array();
-  for (const char* name : {"capture", "fuse", "fit"}) {
-    const json s = readStage(l, name);
+  for (const auto& [name, s] :
+       {std::pair<const char*, const json&>{"capture", capture}, {"fuse", fuse}, {"fit", fit}}) {
     if (!s.is_null())
       stages.push_back({{"stage", name},
                         {"seconds", s.value("seconds", 0.0)},

@@ -106,13 +106,8 @@ Status writePreviews(const StageContext& context, const body::GenericBody& gener
     json beside = json::array();
     for (const acquisition::RawDevice& d : *devices) {
       if (d.info.kind != DeviceKind::kPhoto || d.failed) continue;
-      const acquisition::RawFrameEntry *plate = nullptr, *shot = nullptr;
-      for (const acquisition::RawFrameEntry& f : d.frames) {
-        if (!f.plate)
-          shot = &f;
-        else if (!plate)
-          plate = &f;
-      }
+      const acquisition::RawFrameEntry* plate = d.firstPlate();
+      const acquisition::RawFrameEntry* shot = d.lastShot();
       if (!shot || !plate) continue;
       STATION_ASSIGN_OR_RETURN(const ImageRgb8 photo, acquisition::readRawPhoto(d, *shot));
       STATION_ASSIGN_OR_RETURN(const ImageRgb8 plateImage, acquisition::readRawPhoto(d, *plate));

@@ -34,14 +34,8 @@ Result<std::vector<photo::PhotoView>> photoViews(const StageContext& context) {
   std::vector<photo::PhotoView> views;
   for (const acquisition::RawDevice& d : devices) {
     if (d.info.kind != DeviceKind::kPhoto || d.failed) continue;
-    const acquisition::RawFrameEntry* plate = nullptr;
-    const acquisition::RawFrameEntry* shot = nullptr;
-    for (const acquisition::RawFrameEntry& f : d.frames) {
-      if (!f.plate)
-        shot = &f;  // the last photo
-      else if (!plate)
-        plate = &f;  // the first plate
-    }
+    const acquisition::RawFrameEntry* plate = d.firstPlate();
+    const acquisition::RawFrameEntry* shot = d.lastShot();
     if (!shot) continue;
     if (!plate) {
       return Error(ErrorCode::kInvalidArgument,

@@ -46,6 +46,18 @@ FrameStatus statusFrom(const std::string& s) {
 
 }  // namespace
 
+const RawFrameEntry* RawDevice::firstPlate() const {
+  for (const RawFrameEntry& f : frames)
+    if (f.plate) return &f;
+  return nullptr;
+}
+
+const RawFrameEntry* RawDevice::lastShot() const {
+  for (auto it = frames.rbegin(); it != frames.rend(); ++it)
+    if (!it->plate) return &*it;
+  return nullptr;
+}
+
 std::string calibrationToJson(const Calibration& calibration) {
   return calibrationJson(calibration).dump(2);
 }

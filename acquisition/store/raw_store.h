@@ -35,6 +35,11 @@ struct RawDevice {
   int retries = 0;                    // transient errors recovered during the capture
   std::vector<std::string> warnings;  // adjusted modes, dropped corrupt frames, ...
   std::filesystem::path dir;          // set by loadRawCapture
+
+  // The first empty-booth frame, or nullptr when the camera took none.
+  const RawFrameEntry* firstPlate() const;
+  // The last frame with the visitor (the photo a camera contributes), or nullptr when there is none.
+  const RawFrameEntry* lastShot() const;
 };
 
 // Calibration <-> JSON text (camera intrinsics, distortion, world_from_camera 4x4, depth_scale_m).

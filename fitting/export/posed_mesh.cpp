@@ -3,6 +3,7 @@
 #include "core/fs.h"
 #include "core/log.h"
 #include "core/meshio/mesh_io.h"
+#include "fitting/avatar/avatar.h"
 #include "fitting/export/export_internal.h"
 #include "fitting/hanim/hanim.h"
 
@@ -15,15 +16,7 @@ Result<Mesh> posedMesh(const AvatarExport& avatar, const animation::Pose& pose,
   const animation::Skeleton skeleton = animation::hanimSkeletonWithCentres(model.centres);
   STATION_ASSIGN_OR_RETURN(const std::vector<Eigen::Isometry3d> world,
                            animation::evaluatePose(skeleton, pose));
-  std::vector<animation::SkinInfluence> influences(model.vertexCount());
-  for (std::size_t v = 0; v < influences.size(); ++v) {
-    const body::SkinWeights& w = b.weights[v];
-    for (int k = 0; k < body::kMaxInfluences; ++k) {
-      const bool used = w.joints[k] >= 0 && w.weights[k] > 0;
-      influences[v].joints[k] = used ? static_cast<std::uint16_t>(w.joints[k]) : 0;
-      influences[v].weights[k] = used ? w.weights[k] : 0.0f;
-    }
-  }
+  const std::vector<animation::SkinInfluence> influences = station::avatar::skinInfluences(b);
   animation::SkinBinding binding{model.positions, model.normals, influences, model.centres};
   animation::SkinnedVertices skinned;
   STATION_TRY(animation::skin(binding, world, method, skinned));

@@ -53,6 +53,16 @@ TEST(RawStore, DeviceRecordAndFramesRoundTrip) {
   EXPECT_TRUE(back.calibration == d.calibration);
   ASSERT_EQ(back.frames.size(), 1u);
   EXPECT_EQ(back.frames[0].sequence, 5u);
+  EXPECT_EQ(back.firstPlate(), nullptr);
+  ASSERT_NE(back.lastShot(), nullptr);
+  EXPECT_EQ(back.lastShot()->file, "frame_0000.png");
+  RawDevice camera;
+  camera.frames = {{"plate_0000.png", 0, 0, 0, FrameStatus::kOk, true},
+                   {"plate_0001.png", 1, 0, 0, FrameStatus::kOk, true},
+                   {"frame_0000.png", 2, 0, 0, FrameStatus::kOk, false},
+                   {"frame_0001.png", 3, 0, 0, FrameStatus::kOk, false}};
+  EXPECT_EQ(camera.firstPlate()->file, "plate_0000.png");
+  EXPECT_EQ(camera.lastShot()->file, "frame_0001.png");
   auto pixels = readRawDepth(back, back.frames[0]);
   ASSERT_TRUE(pixels);
   EXPECT_TRUE(*pixels == depth);
