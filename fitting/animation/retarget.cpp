@@ -276,10 +276,15 @@ Result<RetargetResult> retargetBvh(const Bvh& bvh, const RetargetOptions& option
   // 4. Rest-pose alignment: per driven joint, the swing taking the target's default bone direction to the BVH
   // rest bone direction (both in the H-Anim frame). A joint without a usable bone keeps its parent's swing.
   std::vector<Eigen::Matrix3d> align(n, Eigen::Matrix3d::Identity());
+  std::vector<char> inHand(n, 0);  // a descendant of a wrist
   for (std::size_t j = 1; j < n; ++j) {
     const int parent = target.parents[j];
+    const std::string& parentName = target.names[static_cast<std::size_t>(parent)];
+    inHand[j] =
+        inHand[static_cast<std::size_t>(parent)] || parentName == "l_wrist" || parentName == "r_wrist";
     align[j] = align[static_cast<std::size_t>(parent)];
     if (!options.alignRestPose || bvhOf[j] < 0) continue;
+    if (inHand[j] && options.keepTargetHandShape) continue;
     int end = chainNext(target, tree, static_cast<int>(j));
     while (end >= 0 && bvhOf[static_cast<std::size_t>(end)] < 0)
       end = chainNext(target, tree, end);

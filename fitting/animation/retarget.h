@@ -38,9 +38,14 @@ std::optional<std::string> lookupJoint(const NameMap& map, std::string_view bvhN
 
 // Options of retargetBvh.
 struct RetargetOptions {
-  std::string mapName;              // force a built-in map by name; empty = choose by the file's joint names
-  double fps = 0;                   // output frames per second (0 = keep the file's rate), (0, 1000]
-  bool alignRestPose = true;        // compensate the BVH rest pose against the H-Anim default pose
+  std::string mapName;        // force a built-in map by name; empty = choose by the file's joint names
+  double fps = 0;             // output frames per second (0 = keep the file's rate), (0, 1000]
+  bool alignRestPose = true;  // compensate the BVH rest pose against the H-Anim default pose
+  // Joints below the wrists keep the target's own hand shape: they take their wrist's rest alignment, so
+  // the file's finger rotations act as changes from the file's rest hand. Off: each finger is also turned to
+  // the file's rest finger direction (the CMU Daz files, whose fingers never move, would then hold our thumb
+  // 86 degrees off its rest all clip long).
+  bool keepTargetHandShape = true;
   bool recentre = true;             // horizontal root motion starts at the target's default position
   bool snapAxes = true;             // round the detected up/left axes to the nearest file axis
   std::size_t minMappedJoints = 8;  // fewer mapped joints than this is an error (wrong map or not a body)

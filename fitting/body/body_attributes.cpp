@@ -83,10 +83,11 @@ std::vector<double> skinDistances(const std::vector<std::vector<std::pair<std::u
 }
 
 // Band half-width over the boundary contour's mean radius. Wider than the default where a 90-degree bend
-// needs it: the lumbar joint sits at the back of the torso (the belly folds), the head is much wider than
-// the neck top contour, the toe joint sits on the sole, and the hips blend over the buttocks and groin.
+// needs it: the head is much wider than the neck top contour, the toe joint sits on the sole, and the hips
+// blend over the buttocks and groin. (v2 widened vl5 to 2.6 while its pivot sat at the back; v3 moved the
+// pivot, see placeTrunkPivots, and a narrower band loses less: LBS loses about a third of the band's volume.)
 double bandRadii(std::string_view joint) {
-  if (joint == "vl5") return 2.6;
+  if (joint == "vl5") return 2.0;
   if (joint == "skullbase") return 2.85;
   if (joint == "l_midtarsal" || joint == "r_midtarsal") return 3.0;
   if (joint == "l_hip" || joint == "r_hip") return 2.25;

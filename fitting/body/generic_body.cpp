@@ -31,6 +31,26 @@ bool isFeatureSuperior(Region region) {
   return region != Region::kSkin;
 }
 
+namespace {
+
+// The two trunk pivots (v3). The H-Anim default centres put vl5 3 cm inside the back skin and the
+// sacroiliac at the front of the sacrum's depth. Linear blend skinning bending a section of area A by 90
+// degrees over a weight band of half-width h changes the volume by about -A (h / 3 + d), d being how far
+// the pivot sits behind the middle of the section in the bend direction: the band collapses by a third
+// (chords of the arc) and a pivot at the back squeezes the belly. The defaults lost 27.5% (vl5 forward
+// bend) and 14.5% (pelvis tilt) of the local volume. Both pivots are moved in depth only, so the one
+// structure keeps its heights and every bone its direction:
+//  - vl5 to z = +0.02, 2 cm in front of the torso's middle at its height (the skin spans z -0.109..0.109
+//    at y 1.057): LBS loses 8.0%, DQS gains 7.0%.
+//  - sacroiliac to z = -0.03, toward the sacrum (the pelvis spans z -0.107..0.087 at y 0.90): LBS loses
+//    8.2%, DQS gains 5.5%. (Measured by tests/fitting/animation/body_skinning_test.cpp.)
+void placeTrunkPivots(GenericBody& body) {
+  body.jointCentres[*hanim::jointIndex("vl5")].z() = 0.02;
+  body.jointCentres[*hanim::jointIndex("sacroiliac")].z() = -0.03;
+}
+
+}  // namespace
+
 GenericBody makeGenericBody() {
   GenericBody body;
   for (const hanim::JointDef& j : hanim::joints()) {
@@ -38,6 +58,7 @@ GenericBody makeGenericBody() {
     body.jointParents.push_back(j.parent);
   }
   detail::buildGrid(body);
+  placeTrunkPivots(body);
   detail::buildSeams(body);
   body.skin.normals = computeVertexNormals(body.skin);
   body.skin.groupNames.clear();

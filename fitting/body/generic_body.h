@@ -17,7 +17,10 @@ namespace station::body {
 // 2: new skin weights only (smoothstep bands of 2-3 limb radii across every joint from subtree fields,
 //    clavicle/scapula/metacarpal weights, spine bands that keep 4 influences); positions, triangles,
 //    vertex order and UVs are those of version 1.
-inline constexpr int kGenericBodyVersion = 2;
+// 3: vl5 and sacroiliac centres moved in depth (vl5 z -0.078 -> +0.02, sacroiliac 0.002 -> -0.03) and the vl5
+//    weight band narrowed (2.6 -> 2.0 radii), so 90-degree trunk bends keep their volume within 10%;
+//    positions, triangles, vertex order and UVs unchanged.
+inline constexpr int kGenericBodyVersion = 3;
 // Most joints influencing one vertex.
 inline constexpr int kMaxInfluences = 4;
 

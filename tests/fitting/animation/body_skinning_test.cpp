@@ -1,6 +1,6 @@
 // The LOA-1 bend requirement on the generic body: bending any LOA-1 joint by 90 degrees leaves no flipped
-// triangle and loses at most 10% of the local volume (two documented exceptions, kVolumeLimits); and the
-// salsa clip (flipped triangles kept within a budget: the requirement of none is not met yet).
+// triangle and loses at most 10% of the local volume, with LBS (what the exports' viewers use) and DQS; and
+// the salsa clip (flipped triangles kept within a budget: the requirement of none is not met yet).
 
 #include <gtest/gtest.h>
 
@@ -152,16 +152,6 @@ BendResult bend(const BendCase& c, SkinningMethod method) {
   return r;
 }
 
-// Bends whose joint centre is far from the middle of the skin it turns, where no skin weights can keep LBS
-// within 10% (the requirement is not met there; these bounds keep the measured figures from getting worse).
-//  - vl5 sits at the back of the torso (z -0.078, the belly reaches +0.11): a 90-degree forward bend about
-//    it must squeeze the belly by about theta x width x (front^2 - back^2) / 2 = 6 litres whatever the
-//    weights, 20% of the 30 litres it moves; DQS loses as much. LBS: 27.5%.
-//  - sacroiliac sits 13.5 cm below the pelvis/lumbar boundary: LBS blends along chords of a 90-degree arc
-//    of that radius and loses the area between chord and arc (DQS keeps it: 2%). LBS: 14.5%.
-const std::map<std::string, double> kVolumeLimits = {{"vl5 forward bend", 0.30},
-                                                     {"sacroiliac pelvis tilt", 0.16}};
-
 class GenericBodyBend : public ::testing::TestWithParam<BendCase> {};
 
 // Linear blend skinning is what the exports use (glTF, X3D viewers), so the requirement is checked on it.
@@ -181,10 +171,10 @@ TEST_P(GenericBodyBend, NinetyDegreesKeepsTrianglesAndLocalVolume) {
   std::printf(
       "bend %-12s %-20s LBS %3zu flipped, loss %6.2f%% | DQS %3zu flipped, loss %6.2f%% (local %.2f l)\n",
       c.joint, c.what, lbs.flipped, 100 * lbs.loss, dqs.flipped, 100 * dqs.loss, lbs.localVolume * 1e3);
-  const auto limit = kVolumeLimits.find(std::string(c.joint) + " " + c.what);
   EXPECT_EQ(lbs.flipped, 0u);
-  EXPECT_LE(lbs.loss, limit == kVolumeLimits.end() ? 0.10 : limit->second);
+  EXPECT_LE(lbs.loss, 0.10);
   EXPECT_GE(lbs.loss, -0.10);
+  EXPECT_LE(std::abs(dqs.loss), 0.10);  // the exports' option keeps volume too (not flips: see below)
 }
 
 // The salsa clip (CMU 60_12, retargeted at 15 fps, every other frame of the exports' 30) played with LBS:
@@ -224,8 +214,9 @@ TEST(GenericBodyMotion, SalsaFlippedTrianglesStayWithinBudget) {
   // The requirement is 0 and is NOT met yet: the retargeted clip reaches 157 degrees at the elbows, 114 at
   // the wrists and 85 over vt6+vc4+skullbase, and LBS folds the elbow crease, the wrist and the skin under
   // the chin there. Until weights (or DQS in the exports) fix that, the count must not grow: at 15 fps
-  // generic body v1 folded 7691 triangle-frames (worst frame 1473), v2 folds 6240 (worst 1033).
-  constexpr std::size_t kFlipBudget = 6300;
+  // generic body v1 folded 7691 triangle-frames (worst frame 1473), v2 folds 6240 (worst 1033); with the
+  // fingers keeping the generic hand shape (retarget) 5080, v3 (trunk pivots) 5274 (worst 1039).
+  constexpr std::size_t kFlipBudget = 5300;
   EXPECT_LE(total, kFlipBudget) << "worst frame " << worstFrame << " (" << worstFrame / motion.fps
                                 << " s) with " << worstFlipped << " flipped triangles";
 }

@@ -310,6 +310,58 @@ TEST(SharedRetargetPose, MakeHumanTPoseGivesHorizontalArms) {
   EXPECT_LT(angleDeg(bone(p0, "l_knee", "l_ankle"), -Eigen::Vector3d::UnitY()), 8.0);
 }
 
+// Largest angle (degrees) of any local rotation of the joints below the wrists over a whole clip.
+double largestHandAngle(const Motion& m) {
+  const Skeleton& s = hanimSkeleton();
+  double largest = 0;
+  for (std::size_t j = 1; j < s.size(); ++j) {
+    bool inHand = false;
+    for (int a = s.parents[j]; a > 0 && !inHand; a = s.parents[static_cast<std::size_t>(a)])
+      inHand = s.names[static_cast<std::size_t>(a)] == "l_wrist" ||
+               s.names[static_cast<std::size_t>(a)] == "r_wrist";
+    if (!inHand) continue;
+    for (std::size_t f = 0; f < m.frameCount; ++f)
+      largest = std::max(largest, Eigen::AngleAxisd(m.frame(f)[j]).angle() / kDeg);
+  }
+  return largest;
+}
+
+// The CMU Daz files never move their fingers (finger channels constant, 0 but for index2 9.5 degrees), and
+// their rest hand has the thumb along the palm. The fingers keep the generic hand's shape; copying the file's
+// rest fingers turns them far off.
+TEST(SharedRetargetPose, FingersThatNeverMoveKeepTheGenericHandShape) {
+  STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
+  const auto bvh = loadBvh(path);
+  ASSERT_TRUE(bvh) << bvh.error().message();
+  RetargetOptions o;
+  o.fps = 10;
+  const auto kept = retargetBvh(*bvh, o);
+  ASSERT_TRUE(kept) << kept.error().message();
+  EXPECT_LT(largestHandAngle(kept->motion), 12.0);  // the file's own index2 holds 9.5 degrees
+  o.keepTargetHandShape = false;
+  const auto copied = retargetBvh(*bvh, o);
+  ASSERT_TRUE(copied) << copied.error().message();
+  EXPECT_GT(largestHandAngle(copied->motion), 45.0);
+}
+
+// A finger that does move in the file moves the generic finger by the same turn from its rest.
+TEST(Retarget, FingerMotionIsAppliedAsAChangeFromTheFileRestHand) {
+  std::vector<JointSpec> joints = dazTPose();
+  joints[8].endSite = false;  // lHand gets a middle finger with two joints
+  joints.push_back({"lMid1", 8, {9, 0, 0}});
+  joints.push_back({"lMid2", static_cast<int>(joints.size()) - 1, {4, 0, 1}, true});
+  // Frame 0: rest. Frame 1: lMid1 flexed 40 degrees (about the file's Z axis, here H-Anim Z).
+  const std::string text = writeBvh(joints, kYUp, {{}, {{"lMid1", Eigen::Vector3d(-40, 0, 0)}}},
+                                    {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+  const auto bvh = readBvh(text, "hand.bvh");
+  ASSERT_TRUE(bvh) << bvh.error().message();
+  const auto r = retargetBvh(*bvh);
+  ASSERT_TRUE(r) << r.error().message();
+  const std::size_t mid1 = *hanimSkeleton().find("l_middle1");
+  EXPECT_LT(Eigen::AngleAxisd(r->motion.frame(0)[mid1]).angle() / kDeg, 1.0);
+  EXPECT_NEAR(Eigen::AngleAxisd(r->motion.frame(1)[mid1]).angle() / kDeg, 40.0, 1.0);
+}
+
 TEST(SharedRetargetPose, ResamplingKeepsTheDuration) {
   STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
   const auto bvh = loadBvh(path);
