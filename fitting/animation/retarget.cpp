@@ -86,6 +86,34 @@ std::string fileStem(const std::string& name) {
   return stem.empty() ? name : stem;
 }
 
+// Moves `share` of each wrist's twist about the forearm axis (elbow to wrist in the default pose, the frame
+// local rotations act in) to the elbow. The wrist's rotation q = t * s (t the twist about that axis, the
+// same quaternion whether taken before or after the swing) becomes t^(1 - share) * s and the elbow's q_e
+// becomes q_e * t^share, so the product, hence the hand and everything below it, is unchanged.
+void moveWristTwist(const Skeleton& target, double share, Motion& motion) {
+  const std::size_t n = target.size();
+  for (const char* side : {"l_", "r_"}) {
+    const auto elbow = target.find(std::string(side) + "elbow");
+    const auto wrist = target.find(std::string(side) + "wrist");
+    if (!elbow || !wrist || target.parents[*wrist] != static_cast<int>(*elbow)) continue;
+    const Eigen::Vector3d axis = target.centres[*wrist] - target.centres[*elbow];
+    if (axis.norm() < 1e-9) continue;
+    const Eigen::Vector3d d = axis.normalized();
+    for (std::size_t f = 0; f < motion.frameCount; ++f) {
+      Eigen::Quaterniond& qe = motion.rotations[f * n + *elbow];
+      Eigen::Quaterniond& qw = motion.rotations[f * n + *wrist];
+      const Eigen::Vector3d along = qw.vec().dot(d) * d;
+      Eigen::Quaterniond twist(qw.w(), along.x(), along.y(), along.z());
+      if (twist.norm() < 1e-12) continue;  // a half turn of pure swing: no twist to speak of
+      twist.normalize();
+      if (twist.w() < 0) twist.coeffs() = -twist.coeffs();  // the short way round
+      const Eigen::Quaterniond moved = Eigen::Quaterniond::Identity().slerp(share, twist);
+      qe = (qe * moved).normalized();
+      qw = (moved.conjugate() * qw).normalized();
+    }
+  }
+}
+
 }  // namespace
 
 std::optional<std::string> lookupJoint(const NameMap& map, std::string_view bvhName) {
@@ -128,6 +156,10 @@ Result<RetargetResult> retargetBvh(const Bvh& bvh, const RetargetOptions& option
   if (bvh.joints.empty()) return Error(ErrorCode::kInvalidArgument, bvh.name + ": the BVH has no joints");
   if (bvh.frameCount == 0)
     return Error(ErrorCode::kInvalidArgument, bvh.name + ": the BVH has no frames to retarget");
+  if (!(options.wristTwistToElbow >= 0 && options.wristTwistToElbow <= 1)) {
+    return Error(ErrorCode::kInvalidArgument, "retarget: wristTwistToElbow must be in [0, 1], is " +
+                                                  std::to_string(options.wristTwistToElbow));
+  }
   if (options.fps < 0 || options.fps > 1000 || !std::isfinite(options.fps)) {
     return Error(ErrorCode::kInvalidArgument,
                  "retarget: fps must be 0 (keep) or in (0, 1000], is " + std::to_string(options.fps));
@@ -285,6 +317,7 @@ Result<RetargetResult> retargetBvh(const Bvh& bvh, const RetargetOptions& option
     align[j] = align[static_cast<std::size_t>(parent)];
     if (!options.alignRestPose || bvhOf[j] < 0) continue;
     if (inHand[j] && options.keepTargetHandShape) continue;
+    if (!isSideName(target.names[j]) && options.keepTargetSpineShape) continue;
     int end = chainNext(target, tree, static_cast<int>(j));
     while (end >= 0 && bvhOf[static_cast<std::size_t>(end)] < 0)
       end = chainNext(target, tree, end);
@@ -339,6 +372,7 @@ Result<RetargetResult> retargetBvh(const Bvh& bvh, const RetargetOptions& option
     hipMid[f] = axes * (0.5 * (gp[static_cast<std::size_t>(lHip)] + gp[static_cast<std::size_t>(rHip)]));
     rootWorld[f] = world[0];
   }
+  if (options.wristTwistToElbow > 0) moveWristTwist(target, options.wristTwistToElbow, motion);
   report.floorHeight = floor;
   const Eigen::Vector3d root = target.centres[0];
   const Eigen::Vector3d hipMidTarget =

@@ -46,6 +46,15 @@ struct RetargetOptions {
   // the file's rest finger direction (the CMU Daz files, whose fingers never move, would then hold our thumb
   // 86 degrees off its rest all clip long).
   bool keepTargetHandShape = true;
+  // Likewise the trunk, neck and head (the joints without an l_/r_ side): both rest spines stand upright, and
+  // turning each of ours to the file's bone directions would straighten our curved spine (the CMU Daz
+  // files would hold vt6 40 degrees back and fold the skin below the neck all clip long).
+  bool keepTargetSpineShape = true;
+  // Share of each wrist's twist about the forearm axis moved to its elbow, in [0, 1]. Files put the forearm's
+  // pronation on the hand joint (the CMU salsa turns the wrist 108 degrees about it), which collapses the
+  // wrist under linear blend skinning; moved, the forearm skin twists with it and the hand turns exactly as
+  // before (the forearm twist bones of game rigs do this; H-Anim LOA 2 has none).
+  double wristTwistToElbow = 0.5;
   bool recentre = true;             // horizontal root motion starts at the target's default position
   bool snapAxes = true;             // round the detected up/left axes to the nearest file axis
   std::size_t minMappedJoints = 8;  // fewer mapped joints than this is an error (wrong map or not a body)

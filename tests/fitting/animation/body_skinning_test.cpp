@@ -215,8 +215,9 @@ TEST(GenericBodyMotion, SalsaFlippedTrianglesStayWithinBudget) {
   // the wrists and 85 over vt6+vc4+skullbase, and LBS folds the elbow crease, the wrist and the skin under
   // the chin there. Until weights (or DQS in the exports) fix that, the count must not grow: at 15 fps
   // generic body v1 folded 7691 triangle-frames (worst frame 1473), v2 folds 6240 (worst 1033); with the
-  // fingers keeping the generic hand shape (retarget) 5080, v3 (trunk pivots) 5274 (worst 1039).
-  constexpr std::size_t kFlipBudget = 5300;
+  // fingers keeping the generic hand shape (retarget) 5080, v3 (trunk pivots) 5274 (worst 1039), the
+  // wrist's twist shared with the elbow 4598, the spine keeping its curve 3251 (worst 482).
+  constexpr std::size_t kFlipBudget = 3300;
   EXPECT_LE(total, kFlipBudget) << "worst frame " << worstFrame << " (" << worstFrame / motion.fps
                                 << " s) with " << worstFlipped << " flipped triangles";
 }

@@ -344,6 +344,30 @@ TEST(SharedRetargetPose, FingersThatNeverMoveKeepTheGenericHandShape) {
   EXPECT_GT(largestHandAngle(copied->motion), 45.0);
 }
 
+// Both rest spines stand upright; our curved spine keeps its shape and takes the file's spine motion as
+// changes (the dancer's chest turns by 1-15 degrees), instead of being straightened to the file's bones.
+TEST(SharedRetargetPose, TheSpineKeepsTheGenericCurve) {
+  STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
+  const auto bvh = loadBvh(path);
+  ASSERT_TRUE(bvh) << bvh.error().message();
+  RetargetOptions o;
+  o.fps = 10;
+  auto meanAngle = [](const Motion& m, const char* joint) {
+    const std::size_t j = *hanimSkeleton().find(joint);
+    double sum = 0;
+    for (std::size_t f = 0; f < m.frameCount; ++f)
+      sum += Eigen::AngleAxisd(m.frame(f)[j]).angle() / kDeg;
+    return sum / static_cast<double>(m.frameCount);
+  };
+  const auto kept = retargetBvh(*bvh, o);
+  ASSERT_TRUE(kept) << kept.error().message();
+  EXPECT_LT(meanAngle(kept->motion, "vt6"), 10.0);
+  o.keepTargetSpineShape = false;
+  const auto straightened = retargetBvh(*bvh, o);
+  ASSERT_TRUE(straightened) << straightened.error().message();
+  EXPECT_GT(meanAngle(straightened->motion, "vt6"), 20.0);  // 24 degrees on the default centres
+}
+
 // A finger that does move in the file moves the generic finger by the same turn from its rest.
 TEST(Retarget, FingerMotionIsAppliedAsAChangeFromTheFileRestHand) {
   std::vector<JointSpec> joints = dazTPose();
@@ -360,6 +384,46 @@ TEST(Retarget, FingerMotionIsAppliedAsAChangeFromTheFileRestHand) {
   const std::size_t mid1 = *hanimSkeleton().find("l_middle1");
   EXPECT_LT(Eigen::AngleAxisd(r->motion.frame(0)[mid1]).angle() / kDeg, 1.0);
   EXPECT_NEAR(Eigen::AngleAxisd(r->motion.frame(1)[mid1]).angle() / kDeg, 40.0, 1.0);
+}
+
+// Half of a wrist's twist about the forearm goes to the elbow; the hand ends up exactly where it was.
+TEST(Retarget, WristTwistIsSharedWithTheElbowAndTheHandKeepsItsTurn) {
+  // Frame 1: the left hand twisted 80 degrees about the forearm axis (the file's X in the T-pose, slot 1 of
+  // Z X Y) and flexed 30 degrees (about the file's Y, slot 2).
+  const std::string text = writeBvh(dazTPose(), kYUp, {{}, {{"lHand", Eigen::Vector3d(0, 80, 30)}}},
+                                    {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+  const auto bvh = readBvh(text, "twist.bvh");
+  ASSERT_TRUE(bvh) << bvh.error().message();
+  RetargetOptions kept;
+  kept.wristTwistToElbow = 0;
+  const auto r0 = retargetBvh(*bvh, kept);
+  const auto r5 = retargetBvh(*bvh);  // default: half
+  ASSERT_TRUE(r0 && r5);
+  const Skeleton& s = hanimSkeleton();
+  const std::size_t elbow = *s.find("l_elbow"), wrist = *s.find("l_wrist");
+  const Eigen::Vector3d axis = (s.centres[wrist] - s.centres[elbow]).normalized();
+  auto twistDeg = [&](const Eigen::Quaterniond& q) {
+    return 2 * std::atan2(std::abs(q.vec().dot(axis)), std::abs(q.w())) / kDeg;
+  };
+  const double whole = twistDeg(r0->motion.frame(1)[wrist]);
+  EXPECT_GT(whole, 60.0);
+  // The elbow gains exactly the half twist the wrist gives up.
+  const Eigen::Quaterniond gained = r0->motion.frame(1)[elbow].conjugate() * r5->motion.frame(1)[elbow];
+  EXPECT_NEAR(Eigen::AngleAxisd(gained).angle() / kDeg, whole / 2, 0.5);
+  EXPECT_GT(std::abs(Eigen::AngleAxisd(gained).axis().dot(axis)), 0.999);
+  EXPECT_NEAR(twistDeg(r5->motion.frame(1)[wrist]), whole / 2, 0.5);
+  std::vector<Eigen::Isometry3d> w0, w5;
+  evaluatePose(s, r0->motion.frame(1), r0->motion.rootTranslation[1], w0);
+  evaluatePose(s, r5->motion.frame(1), r5->motion.rootTranslation[1], w5);
+  for (const char* j : {"l_wrist", "l_middle3", "l_thumb3"}) {
+    const std::size_t k = *s.find(j);
+    EXPECT_TRUE(w0[k].isApprox(w5[k], 1e-9)) << j;
+  }
+  RetargetOptions bad;
+  bad.wristTwistToElbow = 1.5;
+  const auto e = retargetBvh(*bvh, bad);
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message().find("wristTwistToElbow"), std::string::npos);
 }
 
 TEST(SharedRetargetPose, ResamplingKeepsTheDuration) {
