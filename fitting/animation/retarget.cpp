@@ -86,30 +86,35 @@ std::string fileStem(const std::string& name) {
   return stem.empty() ? name : stem;
 }
 
-// Moves `share` of each wrist's twist about the forearm axis (elbow to wrist in the default pose, the frame
-// local rotations act in) to the elbow. The wrist's rotation q = t * s (t the twist about that axis, the
-// same quaternion whether taken before or after the swing) becomes t^(1 - share) * s and the elbow's q_e
-// becomes q_e * t^share, so the product, hence the hand and everything below it, is unchanged.
-void moveWristTwist(const Skeleton& target, double share, Motion& motion) {
+// Moves `share` of the twist about the bone from `parent` to `child` (their default-pose centres; local
+// rotations act in the default-pose frame) between the two joints of each side, keeping their product, so
+// everything below the child turns exactly as before. The twist t of a rotation q about that axis is the
+// same quaternion whether taken before or after its swing (q = t s = s' t). From the child (wrist to
+// elbow): q_c = t s becomes t^(1-a) s and q_p becomes q_p t^a. From the parent (shoulder to elbow): q_p = s t
+// becomes s t^(1-a) and q_c becomes t^a q_c.
+void moveTwist(const Skeleton& target, std::string_view parent, std::string_view child, bool fromChild,
+               double share, Motion& motion) {
   const std::size_t n = target.size();
   for (const char* side : {"l_", "r_"}) {
-    const auto elbow = target.find(std::string(side) + "elbow");
-    const auto wrist = target.find(std::string(side) + "wrist");
-    if (!elbow || !wrist || target.parents[*wrist] != static_cast<int>(*elbow)) continue;
-    const Eigen::Vector3d axis = target.centres[*wrist] - target.centres[*elbow];
+    const auto p = target.find(side + std::string(parent));
+    const auto c = target.find(side + std::string(child));
+    if (!p || !c || target.parents[*c] != static_cast<int>(*p)) continue;
+    const Eigen::Vector3d axis = target.centres[*c] - target.centres[*p];
     if (axis.norm() < 1e-9) continue;
     const Eigen::Vector3d d = axis.normalized();
     for (std::size_t f = 0; f < motion.frameCount; ++f) {
-      Eigen::Quaterniond& qe = motion.rotations[f * n + *elbow];
-      Eigen::Quaterniond& qw = motion.rotations[f * n + *wrist];
-      const Eigen::Vector3d along = qw.vec().dot(d) * d;
-      Eigen::Quaterniond twist(qw.w(), along.x(), along.y(), along.z());
+      Eigen::Quaterniond& qp = motion.rotations[f * n + *p];
+      Eigen::Quaterniond& qc = motion.rotations[f * n + *c];
+      const Eigen::Quaterniond& from = fromChild ? qc : qp;
+      const Eigen::Vector3d along = from.vec().dot(d) * d;
+      Eigen::Quaterniond twist(from.w(), along.x(), along.y(), along.z());
       if (twist.norm() < 1e-12) continue;  // a half turn of pure swing: no twist to speak of
       twist.normalize();
       if (twist.w() < 0) twist.coeffs() = -twist.coeffs();  // the short way round
-      const Eigen::Quaterniond moved = Eigen::Quaterniond::Identity().slerp(share, twist);
-      qe = (qe * moved).normalized();
-      qw = (moved.conjugate() * qw).normalized();
+      Eigen::Quaterniond moved = Eigen::Quaterniond::Identity().slerp(share, twist);
+      if (!fromChild) moved = moved.conjugate();
+      qp = (qp * moved).normalized();
+      qc = (moved.conjugate() * qc).normalized();
     }
   }
 }
@@ -156,9 +161,12 @@ Result<RetargetResult> retargetBvh(const Bvh& bvh, const RetargetOptions& option
   if (bvh.joints.empty()) return Error(ErrorCode::kInvalidArgument, bvh.name + ": the BVH has no joints");
   if (bvh.frameCount == 0)
     return Error(ErrorCode::kInvalidArgument, bvh.name + ": the BVH has no frames to retarget");
-  if (!(options.wristTwistToElbow >= 0 && options.wristTwistToElbow <= 1)) {
-    return Error(ErrorCode::kInvalidArgument, "retarget: wristTwistToElbow must be in [0, 1], is " +
-                                                  std::to_string(options.wristTwistToElbow));
+  for (const auto& [name, share] : {std::pair{"wristTwistToElbow", options.wristTwistToElbow},
+                                    std::pair{"shoulderTwistToElbow", options.shoulderTwistToElbow}}) {
+    if (!(share >= 0 && share <= 1)) {
+      return Error(ErrorCode::kInvalidArgument,
+                   std::string("retarget: ") + name + " must be in [0, 1], is " + std::to_string(share));
+    }
   }
   if (options.fps < 0 || options.fps > 1000 || !std::isfinite(options.fps)) {
     return Error(ErrorCode::kInvalidArgument,
@@ -372,7 +380,10 @@ Result<RetargetResult> retargetBvh(const Bvh& bvh, const RetargetOptions& option
     hipMid[f] = axes * (0.5 * (gp[static_cast<std::size_t>(lHip)] + gp[static_cast<std::size_t>(rHip)]));
     rootWorld[f] = world[0];
   }
-  if (options.wristTwistToElbow > 0) moveWristTwist(target, options.wristTwistToElbow, motion);
+  if (options.wristTwistToElbow > 0)
+    moveTwist(target, "elbow", "wrist", true, options.wristTwistToElbow, motion);
+  if (options.shoulderTwistToElbow > 0)
+    moveTwist(target, "shoulder", "elbow", false, options.shoulderTwistToElbow, motion);
   report.floorHeight = floor;
   const Eigen::Vector3d root = target.centres[0];
   const Eigen::Vector3d hipMidTarget =

@@ -55,6 +55,9 @@ struct RetargetOptions {
   // wrist under linear blend skinning; moved, the forearm skin twists with it and the hand turns exactly as
   // before (the forearm twist bones of game rigs do this; H-Anim LOA 2 has none).
   double wristTwistToElbow = 0.5;
+  // Share of each shoulder's twist about the upper arm moved to its elbow, in [0, 1]: the upper arm's skin
+  // twists less (the upper-arm twist bones of game rigs), the forearm and hand turn exactly as before.
+  double shoulderTwistToElbow = 0.5;
   bool recentre = true;             // horizontal root motion starts at the target's default position
   bool snapAxes = true;             // round the detected up/left axes to the nearest file axis
   std::size_t minMappedJoints = 8;  // fewer mapped joints than this is an error (wrong map or not a body)

@@ -426,6 +426,45 @@ TEST(Retarget, WristTwistIsSharedWithTheElbowAndTheHandKeepsItsTurn) {
   EXPECT_NE(e.error().message().find("wristTwistToElbow"), std::string::npos);
 }
 
+// Half of a shoulder's twist about the upper arm goes to the elbow; the forearm and hand end up where they
+// were.
+TEST(Retarget, ShoulderTwistIsSharedWithTheElbowAndTheForearmKeepsItsTurn) {
+  // Frame 1: the left upper arm twisted 70 degrees about its own axis (the file's X in the T-pose) and
+  // raised 20 degrees (about the file's Z).
+  const std::string text = writeBvh(dazTPose(), kYUp, {{}, {{"lShldr", Eigen::Vector3d(20, 70, 0)}}},
+                                    {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+  const auto bvh = readBvh(text, "shoulder.bvh");
+  ASSERT_TRUE(bvh) << bvh.error().message();
+  RetargetOptions kept;
+  kept.shoulderTwistToElbow = 0;
+  const auto r0 = retargetBvh(*bvh, kept);
+  const auto r5 = retargetBvh(*bvh);  // default: half
+  ASSERT_TRUE(r0 && r5);
+  const Skeleton& s = hanimSkeleton();
+  const std::size_t shoulder = *s.find("l_shoulder"), elbow = *s.find("l_elbow");
+  const Eigen::Vector3d axis = (s.centres[elbow] - s.centres[shoulder]).normalized();
+  auto twistDeg = [&](const Eigen::Quaterniond& q) {
+    return 2 * std::atan2(std::abs(q.vec().dot(axis)), std::abs(q.w())) / kDeg;
+  };
+  const double whole = twistDeg(r0->motion.frame(1)[shoulder]);
+  EXPECT_GT(whole, 50.0);
+  EXPECT_NEAR(twistDeg(r5->motion.frame(1)[shoulder]), whole / 2, 0.5);
+  std::vector<Eigen::Isometry3d> w0, w5;
+  evaluatePose(s, r0->motion.frame(1), r0->motion.rootTranslation[1], w0);
+  evaluatePose(s, r5->motion.frame(1), r5->motion.rootTranslation[1], w5);
+  for (const char* j : {"l_elbow", "l_wrist", "l_middle3"}) {
+    const std::size_t k = *s.find(j);
+    EXPECT_TRUE(w0[k].isApprox(w5[k], 1e-9)) << j;
+  }
+  // The upper arm's own direction is kept: only its twist changed.
+  EXPECT_LT(((w0[shoulder].linear() * axis) - (w5[shoulder].linear() * axis)).norm(), 1e-9);
+  RetargetOptions bad;
+  bad.shoulderTwistToElbow = -0.1;
+  const auto e = retargetBvh(*bvh, bad);
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message().find("shoulderTwistToElbow"), std::string::npos);
+}
+
 TEST(SharedRetargetPose, ResamplingKeepsTheDuration) {
   STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
   const auto bvh = loadBvh(path);
