@@ -92,30 +92,35 @@ std::string fileStem(const std::string& name) {
 // same quaternion whether taken before or after its swing (q = t s = s' t). From the child (wrist to
 // elbow): q_c = t s becomes t^(1-a) s and q_p becomes q_p t^a. From the parent (shoulder to elbow): q_p = s t
 // becomes s t^(1-a) and q_c becomes t^a q_c.
-void moveTwist(const Skeleton& target, std::string_view parent, std::string_view child, bool fromChild,
-               double share, Motion& motion) {
-  const std::size_t n = target.size();
+void moveTwist(std::size_t p, std::size_t c, const Eigen::Vector3d& d, bool fromChild, double share,
+               Motion& motion) {
+  const std::size_t n = motion.joints.size();
+  for (std::size_t f = 0; f < motion.frameCount; ++f) {
+    Eigen::Quaterniond& qp = motion.rotations[f * n + p];
+    Eigen::Quaterniond& qc = motion.rotations[f * n + c];
+    const Eigen::Quaterniond& from = fromChild ? qc : qp;
+    const Eigen::Vector3d along = from.vec().dot(d) * d;
+    Eigen::Quaterniond twist(from.w(), along.x(), along.y(), along.z());
+    if (twist.norm() < 1e-12) continue;  // a half turn of pure swing: no twist to speak of
+    twist.normalize();
+    if (twist.w() < 0) twist.coeffs() = -twist.coeffs();  // the short way round
+    Eigen::Quaterniond moved = Eigen::Quaterniond::Identity().slerp(share, twist);
+    if (!fromChild) moved = moved.conjugate();
+    qp = (qp * moved).normalized();
+    qc = (moved.conjugate() * qc).normalized();
+  }
+}
+
+// moveTwist on both sides' `parent` and `child` (names without the l_/r_ prefix), about the bone between.
+void moveLimbTwist(const Skeleton& target, std::string_view parent, std::string_view child, bool fromChild,
+                   double share, Motion& motion) {
   for (const char* side : {"l_", "r_"}) {
     const auto p = target.find(side + std::string(parent));
     const auto c = target.find(side + std::string(child));
     if (!p || !c || target.parents[*c] != static_cast<int>(*p)) continue;
     const Eigen::Vector3d axis = target.centres[*c] - target.centres[*p];
     if (axis.norm() < 1e-9) continue;
-    const Eigen::Vector3d d = axis.normalized();
-    for (std::size_t f = 0; f < motion.frameCount; ++f) {
-      Eigen::Quaterniond& qp = motion.rotations[f * n + *p];
-      Eigen::Quaterniond& qc = motion.rotations[f * n + *c];
-      const Eigen::Quaterniond& from = fromChild ? qc : qp;
-      const Eigen::Vector3d along = from.vec().dot(d) * d;
-      Eigen::Quaterniond twist(from.w(), along.x(), along.y(), along.z());
-      if (twist.norm() < 1e-12) continue;  // a half turn of pure swing: no twist to speak of
-      twist.normalize();
-      if (twist.w() < 0) twist.coeffs() = -twist.coeffs();  // the short way round
-      Eigen::Quaterniond moved = Eigen::Quaterniond::Identity().slerp(share, twist);
-      if (!fromChild) moved = moved.conjugate();
-      qp = (qp * moved).normalized();
-      qc = (moved.conjugate() * qc).normalized();
-    }
+    moveTwist(*p, *c, axis.normalized(), fromChild, share, motion);
   }
 }
 
@@ -162,7 +167,8 @@ Result<RetargetResult> retargetBvh(const Bvh& bvh, const RetargetOptions& option
   if (bvh.frameCount == 0)
     return Error(ErrorCode::kInvalidArgument, bvh.name + ": the BVH has no frames to retarget");
   for (const auto& [name, share] : {std::pair{"wristTwistToElbow", options.wristTwistToElbow},
-                                    std::pair{"shoulderTwistToElbow", options.shoulderTwistToElbow}}) {
+                                    std::pair{"shoulderTwistToElbow", options.shoulderTwistToElbow},
+                                    std::pair{"headTwistToNeck", options.headTwistToNeck}}) {
     if (!(share >= 0 && share <= 1)) {
       return Error(ErrorCode::kInvalidArgument,
                    std::string("retarget: ") + name + " must be in [0, 1], is " + std::to_string(share));
@@ -380,10 +386,6 @@ Result<RetargetResult> retargetBvh(const Bvh& bvh, const RetargetOptions& option
     hipMid[f] = axes * (0.5 * (gp[static_cast<std::size_t>(lHip)] + gp[static_cast<std::size_t>(rHip)]));
     rootWorld[f] = world[0];
   }
-  if (options.wristTwistToElbow > 0)
-    moveTwist(target, "elbow", "wrist", true, options.wristTwistToElbow, motion);
-  if (options.shoulderTwistToElbow > 0)
-    moveTwist(target, "shoulder", "elbow", false, options.shoulderTwistToElbow, motion);
   report.floorHeight = floor;
   const Eigen::Vector3d root = target.centres[0];
   const Eigen::Vector3d hipMidTarget =
@@ -424,6 +426,17 @@ Result<RetargetResult> retargetBvh(const Bvh& bvh, const RetargetOptions& option
   if (options.fps > 0 && std::abs(options.fps - motion.fps) > 1e-9) {
     STATION_ASSIGN_OR_RETURN(Motion resampled, resample(motion, options.fps));
     motion = std::move(resampled);
+  }
+  // Twist shared between joints last, on the output frames, so each frame keeps its products exactly.
+  if (options.wristTwistToElbow > 0)
+    moveLimbTwist(target, "elbow", "wrist", true, options.wristTwistToElbow, motion);
+  if (options.shoulderTwistToElbow > 0)
+    moveLimbTwist(target, "shoulder", "elbow", false, options.shoulderTwistToElbow, motion);
+  if (options.headTwistToNeck > 0) {
+    // About the vertical: the neck's centres lean forward 30-50 degrees, no bone axis to twist about.
+    const auto neck = target.find("vc2"), head = target.find("skullbase");
+    if (neck && head && target.parents[*head] == static_cast<int>(*neck))
+      moveTwist(*neck, *head, Eigen::Vector3d::UnitY(), true, options.headTwistToNeck, motion);
   }
   return result;
 }

@@ -58,6 +58,10 @@ struct RetargetOptions {
   // Share of each shoulder's twist about the upper arm moved to its elbow, in [0, 1]: the upper arm's skin
   // twists less (the upper-arm twist bones of game rigs), the forearm and hand turn exactly as before.
   double shoulderTwistToElbow = 0.5;
+  // Share of the head's turn about the vertical moved from skullbase down to vc2, in [0, 1]. The skull base
+  // (atlanto-occipital) mostly nods; the atlanto-axial joint below does most of the turning. The nape then
+  // twists over two joints instead of folding at one; the head turns exactly as before.
+  double headTwistToNeck = 0.75;
   bool recentre = true;             // horizontal root motion starts at the target's default position
   bool snapAxes = true;             // round the detected up/left axes to the nearest file axis
   std::size_t minMappedJoints = 8;  // fewer mapped joints than this is an error (wrong map or not a body)

@@ -217,8 +217,8 @@ TEST(GenericBodyMotion, SalsaFlippedTrianglesStayWithinBudget) {
   // generic body v1 folded 7691 triangle-frames (worst frame 1473), v2 folds 6240 (worst 1033); with the
   // fingers keeping the generic hand shape (retarget) 5080, v3 (trunk pivots) 5274 (worst 1039), the
   // wrist's twist shared with the elbow 4598, the spine keeping its curve 3251 (worst 482), the shoulder's
-  // twist shared with the elbow 2601.
-  constexpr std::size_t kFlipBudget = 2650;
+  // twist shared with the elbow 2601, the head turning mostly at vc2 2265 (worst frame 177).
+  constexpr std::size_t kFlipBudget = 2300;
   EXPECT_LE(total, kFlipBudget) << "worst frame " << worstFrame << " (" << worstFrame / motion.fps
                                 << " s) with " << worstFlipped << " flipped triangles";
 }

@@ -465,6 +465,36 @@ TEST(Retarget, ShoulderTwistIsSharedWithTheElbowAndTheForearmKeepsItsTurn) {
   EXPECT_NE(e.error().message().find("shoulderTwistToElbow"), std::string::npos);
 }
 
+// The salsa dancer turns the head up to 75 degrees; most of the turn about the vertical moves from the skull
+// base to vc2, and the head's orientation stays the same in every frame.
+TEST(SharedRetargetPose, HeadTurnsMostlyAtTheAtlantoAxialJoint) {
+  STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
+  const auto bvh = loadBvh(path);
+  ASSERT_TRUE(bvh) << bvh.error().message();
+  RetargetOptions o;
+  o.fps = 10;
+  o.headTwistToNeck = 0;
+  const auto r0 = retargetBvh(*bvh, o);
+  const auto r = retargetBvh(*bvh, RetargetOptions{.fps = 10});
+  ASSERT_TRUE(r0 && r);
+  const Skeleton& s = hanimSkeleton();
+  const std::size_t head = *s.find("skullbase");
+  auto yawDeg = [](const Eigen::Quaterniond& q) {
+    return 2 * std::atan2(std::abs(q.y()), std::abs(q.w())) / kDeg;
+  };
+  double before = 0, after = 0;
+  std::vector<Eigen::Isometry3d> w0, w;
+  for (std::size_t f = 0; f < r->motion.frameCount; ++f) {
+    before += yawDeg(r0->motion.frame(f)[head]);
+    after += yawDeg(r->motion.frame(f)[head]);
+    evaluatePose(s, r0->motion.frame(f), r0->motion.rootTranslation[f], w0);
+    evaluatePose(s, r->motion.frame(f), r->motion.rootTranslation[f], w);
+    ASSERT_TRUE(w0[head].linear().isApprox(w[head].linear(), 1e-9)) << "frame " << f;
+  }
+  EXPECT_GT(before, 5.0 * static_cast<double>(r->motion.frameCount));  // the clip turns the head
+  EXPECT_LT(after, 0.3 * before);
+}
+
 TEST(SharedRetargetPose, ResamplingKeepsTheDuration) {
   STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
   const auto bvh = loadBvh(path);
