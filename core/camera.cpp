@@ -1,5 +1,6 @@
 #include "core/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -12,6 +13,18 @@ CameraModel CameraModel::fromFov(int width, int height, double horizontalFovDeg)
   c.fx = c.fy = 0.5 * width / std::tan(0.5 * horizontalFovDeg * std::numbers::pi / 180.0);
   c.cx = 0.5 * width;
   c.cy = 0.5 * height;
+  return c;
+}
+
+CameraModel CameraModel::scaled(double factor) const {
+  CameraModel c = *this;
+  c.width = std::max(1, static_cast<int>(std::lround(width * factor)));
+  c.height = std::max(1, static_cast<int>(std::lround(height * factor)));
+  const double sx = static_cast<double>(c.width) / width, sy = static_cast<double>(c.height) / height;
+  c.fx *= sx;
+  c.cx *= sx;
+  c.fy *= sy;
+  c.cy *= sy;
   return c;
 }
 

@@ -25,6 +25,10 @@ struct CameraModel {
   void lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
               const Eigen::Vector3d& up = Eigen::Vector3d::UnitY());
 
+  // The same camera at another resolution: width and height times `factor` (rounded, at least 1 pixel), focal
+  // lengths and principal point scaled alike; pose and distortion unchanged (they act on normalised points).
+  CameraModel scaled(double factor) const;
+
   bool hasDistortion() const { return k1 != 0 || k2 != 0 || p1 != 0 || p2 != 0 || k3 != 0; }
   // Checks sizes and focal lengths are positive and finite.
   Status validate() const;

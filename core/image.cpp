@@ -62,6 +62,15 @@ Status writePng(const std::filesystem::path& path, const Image<std::uint8_t>& im
   return encodeAndWrite(path, bgr);
 }
 
+Image<std::uint8_t> resizeImage(const Image<std::uint8_t>& image, int width, int height) {
+  Image<std::uint8_t> out(std::max(1, width), std::max(1, height), image.channels());
+  if (image.empty()) return out;
+  cv::Mat dst = wrap(out, CV_8U);
+  const bool shrink = out.width() < image.width() && out.height() < image.height();
+  cv::resize(wrap(image, CV_8U), dst, dst.size(), 0, 0, shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
+  return out;
+}
+
 Status writePng16(const std::filesystem::path& path, const Image<std::uint16_t>& image) {
   if (image.empty() || image.channels() != 1) {
     return Error(ErrorCode::kInvalidArgument, "writePng16 " + path.string() + ": need one channel");

@@ -54,6 +54,8 @@ using DepthImage = Image<std::uint16_t>;  // 1 channel, millimetres, 0 = no retu
 
 // Writes an 8-bit image with 1 (grey), 3 (RGB) or 4 (RGBA) channels as PNG, atomically.
 Status writePng(const std::filesystem::path& path, const Image<std::uint8_t>& image);
+// The image resampled to width x height (area averaging when shrinking, bilinear when growing).
+Image<std::uint8_t> resizeImage(const Image<std::uint8_t>& image, int width, int height);
 // Writes a 16-bit single-channel image (depth) as a lossless 16-bit PNG, atomically.
 Status writePng16(const std::filesystem::path& path, const Image<std::uint16_t>& image);
 // Reads an 8-bit PNG/JPEG as RGB (3 channels) or grey when the file is grey and keepGrey is set.

@@ -28,14 +28,18 @@ Result<ImageRgb8> turntableStrip(const Mesh& mesh, int tileWidth, int tileHeight
 }
 
 Result<ImageRgb8> besidePhoto(const Mesh& mesh, const CameraModel& camera, const ImageRgb8& photo,
-                              const ImageRgb8& plate, const ImageRgb8* texture) {
+                              const ImageRgb8& plate, const ImageRgb8* texture, double scale) {
   STATION_ASSIGN_OR_RETURN(const RayCaster caster, RayCaster::build(mesh));
+  const CameraModel view = scale == 1.0 ? camera : camera.scaled(scale);
+  const bool platesFit = plate.width() == camera.width && plate.height() == camera.height;
+  const ImageRgb8 smallPlate =
+      platesFit && scale != 1.0 ? resizeImage(plate, view.width, view.height) : plate;
+  const ImageRgb8 smallPhoto = scale != 1.0 ? resizeImage(photo, view.width, view.height) : photo;
   RenderOptions options;
-  options.backgroundPlate =
-      plate.width() == camera.width && plate.height() == camera.height ? &plate : nullptr;
+  options.backgroundPlate = platesFit ? &smallPlate : nullptr;
   options.texture = mesh.hasUvs() ? texture : nullptr;
-  STATION_ASSIGN_OR_RETURN(const ImageRgb8 render, renderRgb(mesh, caster, camera, options));
-  return sideBySide({&photo, &render});
+  STATION_ASSIGN_OR_RETURN(const ImageRgb8 render, renderRgb(mesh, caster, view, options));
+  return sideBySide({&smallPhoto, &render});
 }
 
 namespace {

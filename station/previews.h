@@ -16,9 +16,10 @@ namespace station {
 // Front, side and back views of a mesh (textured when `texture` is given and the mesh has UVs).
 Result<ImageRgb8> turntableStrip(const Mesh& mesh, int tileWidth, int tileHeight,
                                  const ImageRgb8* texture = nullptr);
-// The mesh rendered by `camera` over `plate`, placed right of `photo` (same size): a direct comparison.
+// The mesh rendered by `camera` over `plate`, placed right of `photo`: a direct comparison. Both at `scale`
+// times the camera's resolution (the photo and plate are resampled; the report shows them small).
 Result<ImageRgb8> besidePhoto(const Mesh& mesh, const CameraModel& camera, const ImageRgb8& photo,
-                              const ImageRgb8& plate, const ImageRgb8* texture = nullptr);
+                              const ImageRgb8& plate, const ImageRgb8* texture = nullptr, double scale = 1.0);
 // Per-vertex colours for |distance| (metres): blue 0, green half, red at `fullScale` and beyond; grey NaN.
 std::vector<Rgb8> heatColours(const std::vector<float>& distances, double fullScale);
 // A horizontal colour bar legend for heatColours, labelled by the caller.

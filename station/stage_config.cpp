@@ -30,6 +30,8 @@ ConfigSchema reportSchema() {
   s.addBool("report.html", true, "write report.html (self-contained, with renders and a 3D viewer)");
   s.addInt("report.render_width", 360, 64, 2048, "px", "width of each preview render view");
   s.addInt("report.render_height", 540, 64, 4096, "px", "height of each preview render view");
+  s.addDouble("report.beside_scale", 0.5, 0.1, 1.0, "",
+              "size of the photo-beside-avatar previews relative to the photos (1 = full resolution)");
   return s;
 }
 

@@ -112,7 +112,8 @@ Status writePreviews(const StageContext& context, const body::GenericBody& gener
       STATION_ASSIGN_OR_RETURN(const ImageRgb8 photo, acquisition::readRawPhoto(d, *shot));
       STATION_ASSIGN_OR_RETURN(const ImageRgb8 plateImage, acquisition::readRawPhoto(d, *plate));
       STATION_ASSIGN_OR_RETURN(const ImageRgb8 pair,
-                               besidePhoto(textured, d.calibration.camera, photo, plateImage, texture));
+                               besidePhoto(textured, d.calibration.camera, photo, plateImage, texture,
+                                           config.getDouble("report.beside_scale")));
       const std::string name = "preview/beside_" + d.info.id + ".png";
       STATION_TRY(writePng(l.dir / name, pair));
       beside.push_back({{"view", d.info.id}, {"file", name}});

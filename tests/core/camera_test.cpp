@@ -27,6 +27,24 @@ TEST(Camera, ProjectAndBackProjectRoundTrip) {
   }
 }
 
+// A camera at half resolution sees every point at half the pixel coordinates.
+TEST(Camera, ScaledCameraProjectsToScaledPixels) {
+  CameraModel cam = CameraModel::fromFov(1280, 960, 40.0);
+  cam.k1 = -0.05;
+  cam.lookAt(Eigen::Vector3d(0, 1, 3), Eigen::Vector3d(0, 1, 0));
+  const CameraModel half = cam.scaled(0.5);
+  EXPECT_EQ(half.width, 640);
+  EXPECT_EQ(half.height, 480);
+  ASSERT_TRUE(half.validate());
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, 1.6, 0.1), Eigen::Vector3d(-0.4, 0.2, -0.2)}) {
+    const auto a = cam.project(p), b = half.project(p);
+    ASSERT_TRUE(a && b);
+    EXPECT_NEAR(b->x(), 0.5 * a->x(), 1e-9);
+    EXPECT_NEAR(b->y(), 0.5 * a->y(), 1e-9);
+  }
+  EXPECT_EQ(cam.scaled(1e-6).width, 1);  // never an empty image
+}
+
 TEST(Camera, LookAtConventions) {
   CameraModel cam = CameraModel::fromFov(100, 100, 90.0);
   cam.lookAt(Eigen::Vector3d(0, 1, 5), Eigen::Vector3d(0, 1, 0));

@@ -36,6 +36,22 @@ TEST(Image, RgbChannelOrderSurvives) {
   std::filesystem::remove_all(dir);
 }
 
+// Halving averages 2 x 2 blocks; the channel count stays.
+TEST(Image, ResizeAveragesWhenShrinking) {
+  ImageRgb8 rgb(4, 2, 3);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 4; ++x)
+      rgb.at(x, y, 1) = static_cast<std::uint8_t>(x < 2 ? 100 : 200 + y * 20);
+  const ImageRgb8 half = resizeImage(rgb, 2, 1);
+  ASSERT_EQ(half.width(), 2);
+  ASSERT_EQ(half.height(), 1);
+  ASSERT_EQ(half.channels(), 3);
+  EXPECT_EQ(half.at(0, 0, 1), 100);
+  EXPECT_EQ(half.at(1, 0, 1), 210);
+  EXPECT_EQ(half.at(1, 0, 0), 0);
+  EXPECT_EQ(resizeImage(rgb, 8, 4).width(), 8);
+}
+
 TEST(Image, BrokenFilesAreErrors) {
   const auto dir = testing::makeTempDir("img");
   ASSERT_TRUE(writeFileAtomic(dir / "bad.png", "\x89PNG\r\n\x1a\n garbage"));
