@@ -386,84 +386,89 @@ TEST(Retarget, FingerMotionIsAppliedAsAChangeFromTheFileRestHand) {
   EXPECT_NEAR(Eigen::AngleAxisd(r->motion.frame(1)[mid1]).angle() / kDeg, 40.0, 1.0);
 }
 
-// Half of a wrist's twist about the forearm goes to the elbow; the hand ends up exactly where it was.
-TEST(Retarget, WristTwistIsSharedWithTheElbowAndTheHandKeepsItsTurn) {
-  // Frame 1: the left hand twisted 80 degrees about the forearm axis (the file's X in the T-pose, slot 1 of
-  // Z X Y) and flexed 30 degrees (about the file's Y, slot 2).
-  const std::string text = writeBvh(dazTPose(), kYUp, {{}, {{"lHand", Eigen::Vector3d(0, 80, 30)}}},
+// Twist shared between two joints of the arm: half of `twisted`'s twist about the bone from `from` to `to`
+// moves to the other joint, and every joint below keeps its world transform exactly.
+struct TwistCase {
+  const char* bvhJoint;  // the file joint turned in frame 1
+  Eigen::Vector3d zxy;   // its (Z, X, Y) rotation, degrees: X is the arm's axis in the T-pose
+  double RetargetOptions::*share;
+  const char* option;  // the option's name, as errors give it
+  const char* from;    // the bone the twist is about
+  const char* to;
+  const char* twisted;                 // the joint that gives up half of its twist
+  std::vector<const char*> unchanged;  // world transforms equal with and without sharing
+};
+
+void PrintTo(const TwistCase& c, std::ostream* os) {
+  *os << c.option;
+}
+
+class SharedTwist : public ::testing::TestWithParam<TwistCase> {};
+
+TEST_P(SharedTwist, HalfMovesAndEverythingBelowKeepsItsTurn) {
+  const TwistCase& c = GetParam();
+  const std::string text = writeBvh(dazTPose(), kYUp, {{}, {{c.bvhJoint, c.zxy}}},
                                     {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
   const auto bvh = readBvh(text, "twist.bvh");
   ASSERT_TRUE(bvh) << bvh.error().message();
   RetargetOptions kept;
-  kept.wristTwistToElbow = 0;
+  kept.*c.share = 0;
   const auto r0 = retargetBvh(*bvh, kept);
   const auto r5 = retargetBvh(*bvh);  // default: half
   ASSERT_TRUE(r0 && r5);
   const Skeleton& s = hanimSkeleton();
-  const std::size_t elbow = *s.find("l_elbow"), wrist = *s.find("l_wrist");
-  const Eigen::Vector3d axis = (s.centres[wrist] - s.centres[elbow]).normalized();
+  const std::size_t from = *s.find(c.from), to = *s.find(c.to), twisted = *s.find(c.twisted);
+  const std::size_t other = twisted == from ? to : from;
+  const Eigen::Vector3d axis = (s.centres[to] - s.centres[from]).normalized();
   auto twistDeg = [&](const Eigen::Quaterniond& q) {
     return 2 * std::atan2(std::abs(q.vec().dot(axis)), std::abs(q.w())) / kDeg;
   };
-  const double whole = twistDeg(r0->motion.frame(1)[wrist]);
-  EXPECT_GT(whole, 60.0);
-  // The elbow gains exactly the half twist the wrist gives up.
-  const Eigen::Quaterniond gained = r0->motion.frame(1)[elbow].conjugate() * r5->motion.frame(1)[elbow];
+  const double whole = twistDeg(r0->motion.frame(1)[twisted]);
+  EXPECT_GT(whole, 50.0);
+  EXPECT_NEAR(twistDeg(r5->motion.frame(1)[twisted]), whole / 2, 0.5);
+  // The other joint changes by exactly a half twist about the bone.
+  // (After the parent's rotation, before the child's: both in the frame where the bone is `axis`.)
+  const Eigen::Quaterniond q0 = r0->motion.frame(1)[other], q5 = r5->motion.frame(1)[other];
+  const Eigen::Quaterniond gained = other == from ? q0.conjugate() * q5 : q5 * q0.conjugate();
   EXPECT_NEAR(Eigen::AngleAxisd(gained).angle() / kDeg, whole / 2, 0.5);
   EXPECT_GT(std::abs(Eigen::AngleAxisd(gained).axis().dot(axis)), 0.999);
-  EXPECT_NEAR(twistDeg(r5->motion.frame(1)[wrist]), whole / 2, 0.5);
   std::vector<Eigen::Isometry3d> w0, w5;
   evaluatePose(s, r0->motion.frame(1), r0->motion.rootTranslation[1], w0);
   evaluatePose(s, r5->motion.frame(1), r5->motion.rootTranslation[1], w5);
-  for (const char* j : {"l_wrist", "l_middle3", "l_thumb3"}) {
+  for (const char* j : c.unchanged) {
     const std::size_t k = *s.find(j);
     EXPECT_TRUE(w0[k].isApprox(w5[k], 1e-9)) << j;
   }
+  // The bone keeps its direction: only its twist changed.
+  EXPECT_LT(((w0[from].linear() * axis) - (w5[from].linear() * axis)).norm(), 1e-9);
   RetargetOptions bad;
-  bad.wristTwistToElbow = 1.5;
+  bad.*c.share = 1.5;
   const auto e = retargetBvh(*bvh, bad);
   ASSERT_FALSE(e);
-  EXPECT_NE(e.error().message().find("wristTwistToElbow"), std::string::npos);
+  EXPECT_NE(e.error().message().find(c.option), std::string::npos);
 }
 
-// Half of a shoulder's twist about the upper arm goes to the elbow; the forearm and hand end up where they
-// were.
-TEST(Retarget, ShoulderTwistIsSharedWithTheElbowAndTheForearmKeepsItsTurn) {
-  // Frame 1: the left upper arm twisted 70 degrees about its own axis (the file's X in the T-pose) and
-  // raised 20 degrees (about the file's Z).
-  const std::string text = writeBvh(dazTPose(), kYUp, {{}, {{"lShldr", Eigen::Vector3d(20, 70, 0)}}},
-                                    {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
-  const auto bvh = readBvh(text, "shoulder.bvh");
-  ASSERT_TRUE(bvh) << bvh.error().message();
-  RetargetOptions kept;
-  kept.shoulderTwistToElbow = 0;
-  const auto r0 = retargetBvh(*bvh, kept);
-  const auto r5 = retargetBvh(*bvh);  // default: half
-  ASSERT_TRUE(r0 && r5);
-  const Skeleton& s = hanimSkeleton();
-  const std::size_t shoulder = *s.find("l_shoulder"), elbow = *s.find("l_elbow");
-  const Eigen::Vector3d axis = (s.centres[elbow] - s.centres[shoulder]).normalized();
-  auto twistDeg = [&](const Eigen::Quaterniond& q) {
-    return 2 * std::atan2(std::abs(q.vec().dot(axis)), std::abs(q.w())) / kDeg;
-  };
-  const double whole = twistDeg(r0->motion.frame(1)[shoulder]);
-  EXPECT_GT(whole, 50.0);
-  EXPECT_NEAR(twistDeg(r5->motion.frame(1)[shoulder]), whole / 2, 0.5);
-  std::vector<Eigen::Isometry3d> w0, w5;
-  evaluatePose(s, r0->motion.frame(1), r0->motion.rootTranslation[1], w0);
-  evaluatePose(s, r5->motion.frame(1), r5->motion.rootTranslation[1], w5);
-  for (const char* j : {"l_elbow", "l_wrist", "l_middle3"}) {
-    const std::size_t k = *s.find(j);
-    EXPECT_TRUE(w0[k].isApprox(w5[k], 1e-9)) << j;
-  }
-  // The upper arm's own direction is kept: only its twist changed.
-  EXPECT_LT(((w0[shoulder].linear() * axis) - (w5[shoulder].linear() * axis)).norm(), 1e-9);
-  RetargetOptions bad;
-  bad.shoulderTwistToElbow = -0.1;
-  const auto e = retargetBvh(*bvh, bad);
-  ASSERT_FALSE(e);
-  EXPECT_NE(e.error().message().find("shoulderTwistToElbow"), std::string::npos);
-}
+INSTANTIATE_TEST_SUITE_P(
+    Arm, SharedTwist,
+    ::testing::Values(
+        // The hand twisted 80 degrees about the forearm and flexed 30 (about the file's Y).
+        TwistCase{"lHand",
+                  {0, 80, 30},
+                  &RetargetOptions::wristTwistToElbow,
+                  "wristTwistToElbow",
+                  "l_elbow",
+                  "l_wrist",
+                  "l_wrist",
+                  {"l_wrist", "l_middle3", "l_thumb3"}},
+        // The upper arm twisted 70 degrees about itself and raised 20 (about the file's Z).
+        TwistCase{"lShldr",
+                  {20, 70, 0},
+                  &RetargetOptions::shoulderTwistToElbow,
+                  "shoulderTwistToElbow",
+                  "l_shoulder",
+                  "l_elbow",
+                  "l_shoulder",
+                  {"l_elbow", "l_wrist", "l_middle3"}}));
 
 // The salsa dancer turns the head up to 75 degrees; most of the turn about the vertical moves from the skull
 // base to vc2, and the head's orientation stays the same in every frame.
