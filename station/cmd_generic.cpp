@@ -67,7 +67,7 @@ int runGeneric(const GenericOptions& options, std::ostream& out, std::ostream& e
     out << (dir / name).string() << "\n";
   }
   // The motion: a user BVH retargeted onto the H-Anim skeleton, or the built-in loop.
-  Result<animation::Motion> motion = loadExportMotion(options.motion, options.fps);
+  Result<animation::Motion> motion = loadExportMotion(options.motion, options.fps, generic.jointCentres);
   if (!motion) {
     err << "station generic: " << motion.error().toString() << "\n";
     return exitCodeFor(motion.error());

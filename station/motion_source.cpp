@@ -7,12 +7,13 @@
 
 namespace station {
 
-Result<animation::Motion> loadExportMotion(const std::string& spec, double fps) {
+Result<animation::Motion> loadExportMotion(const std::string& spec, double fps,
+                                           std::span<const Eigen::Vector3d> centres) {
   if (spec.empty() || spec == "builtin") return animation::defaultMotion();
   STATION_ASSIGN_OR_RETURN(const animation::Bvh bvh, animation::loadBvh(spec));
   animation::RetargetOptions retarget;
   retarget.fps = fps;
-  auto clip = animation::retargetBvh(bvh, retarget);
+  auto clip = animation::retargetBvh(bvh, retarget, animation::hanimSkeletonWithCentres(centres));
   if (!clip) return clip.error().withContext(spec);
   if (!clip->report.unknownJoints.empty()) {
     logger("station")->info("{}: {} joints not mapped to H-Anim (ignored)", spec,

@@ -138,8 +138,9 @@ Result<json> runExportStage(const StageContext& context) {
   std::string motionSpec = config.getString("export.motion");
   if (motionSpec != "builtin" && fs::path(motionSpec).is_relative())
     motionSpec = (context.config.baseDir / motionSpec).string();
-  STATION_ASSIGN_OR_RETURN(const animation::Motion motion,
-                           loadExportMotion(motionSpec, config.getDouble("export.fps")));
+  STATION_ASSIGN_OR_RETURN(
+      const animation::Motion motion,
+      loadExportMotion(motionSpec, config.getDouble("export.fps"), fitted.restJointCentres));
 
   exporter::AvatarExport avatar;
   avatar.structure = &generic;

@@ -3,8 +3,10 @@
 #include <sstream>
 
 #include "core/fs.h"
+#include "fitting/animation/skeleton.h"
 #include "station/app.h"
 #include "station/exit_codes.h"
+#include "station/motion_source.h"
 #include "tests/station/cli_run.h"
 #include "tests/support/test_data.h"
 
@@ -67,6 +69,34 @@ TEST(StationCli, InfoOnMakeHumanBody) {
   EXPECT_NE(r.out.find("triangles:   26756"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("unit: dm, detected"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("height:      1.6"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace station
+
+namespace station {
+namespace {
+
+// The exported motion is retargeted onto the avatar's own centres: a visitor with 20% longer legs travels
+// 20% farther (root motion scaled by leg length), and the poses are the same.
+TEST(ExportMotion, RootMotionFollowsTheAvatarsLegs) {
+  STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_12_01_walk.bvh");
+  const animation::Skeleton& standard = animation::hanimSkeleton();
+  std::vector<Eigen::Vector3d> tall = standard.centres;
+  for (Eigen::Vector3d& c : tall)
+    c *= 1.2;  // every height and width 1.2 times (the feet stay on the floor)
+  const auto a = loadExportMotion(path.string(), 30, standard.centres);
+  const auto b = loadExportMotion(path.string(), 30, tall);
+  ASSERT_TRUE(a && b) << (a ? b.error().toString() : a.error().toString());
+  ASSERT_EQ(a->frameCount, b->frameCount);
+  const Eigen::Vector3d travelA = a->rootTranslation.back() - a->rootTranslation.front();
+  const Eigen::Vector3d travelB = b->rootTranslation.back() - b->rootTranslation.front();
+  EXPECT_GT(travelA.norm(), 1.0);
+  EXPECT_NEAR(travelB.norm() / travelA.norm(), 1.2, 0.01);
+  EXPECT_TRUE(a->frame(50)[*standard.find("l_knee")].isApprox(b->frame(50)[*standard.find("l_knee")], 1e-6));
+  const auto missing = loadExportMotion("/nonexistent/walk.bvh", 30, standard.centres);
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().toString().find("/nonexistent/walk.bvh"), std::string::npos);
 }
 
 }  // namespace
