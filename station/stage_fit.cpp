@@ -152,12 +152,13 @@ Result<json> runFitStage(const StageContext& context) {
   STATION_ASSIGN_OR_RETURN(const refine::RefineOptions refineOptions,
                            refine::refineOptionsFromConfig(config));
   std::optional<acquisition::Scan> scan;
+  std::optional<refine::ScanIndex> scanIndex;  // one acceleration structure for refinement and post
   if (refineOptions.enabled && fs::exists(context.layout.scan())) {
     STATION_ASSIGN_OR_RETURN(scan, acquisition::readScan(context.layout.scan()));
     context.progress.event({"progress", "fit", "", 1, 4, "refining onto the scan"});
-    STATION_ASSIGN_OR_RETURN(
-        const refine::RefineReport refined,
-        refine::refineToScan(generic, scan->mesh, scan->confidence, refineOptions, fitted));
+    STATION_ASSIGN_OR_RETURN(scanIndex, refine::buildScanIndex(scan->mesh, scan->confidence));
+    STATION_ASSIGN_OR_RETURN(const refine::RefineReport refined,
+                             refine::refineToScan(generic, *scanIndex, refineOptions, fitted));
     for (const std::string& w : refined.warnings)
       context.warn("fit", w);
     summary["refine"] = parse(refine::refineReportJson(refined));
@@ -167,7 +168,7 @@ Result<json> runFitStage(const StageContext& context) {
   }
   context.progress.event({"progress", "fit", "", 2, 4, "post-processing"});
   STATION_ASSIGN_OR_RETURN(const post::PostReport postReport,
-                           post::postProcess(generic, scan ? &scan->mesh : nullptr, fitted));
+                           post::postProcess(generic, scanIndex ? &*scanIndex : nullptr, {}, fitted));
   summary["post"] = parse(post::postReportJson(postReport));
 
   // 4. Measurements.

@@ -31,6 +31,19 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const Mesh* sca
 
 Result<PostReport> postProcess(const body::GenericBody& generic, const Mesh* scan, const PostOptions& options,
                                avatar::FittedBody& fitted) {
+  if (scan == nullptr || !options.projectContours)
+    return postProcess(generic, static_cast<const refine::ScanIndex*>(nullptr), options, fitted);
+  STATION_ASSIGN_OR_RETURN(const refine::ScanIndex index, refine::buildScanIndex(*scan, {}));
+  return postProcess(generic, &index, options, fitted);
+}
+
+Result<PostReport> postProcess(const body::GenericBody& generic, std::nullptr_t, const PostOptions& options,
+                               avatar::FittedBody& fitted) {
+  return postProcess(generic, static_cast<const refine::ScanIndex*>(nullptr), options, fitted);
+}
+
+Result<PostReport> postProcess(const body::GenericBody& generic, const refine::ScanIndex* scan,
+                               const PostOptions& options, avatar::FittedBody& fitted) {
   const auto start = std::chrono::steady_clock::now();
   STATION_TRY(avatar::checkFitted(generic, fitted));
   PostReport report;
@@ -42,8 +55,10 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const Mesh* sca
     report.contoursCrossingAfter = countCrossingContours(generic, capture);
   }
   if (scan != nullptr && options.projectContours) {
-    STATION_ASSIGN_OR_RETURN(const refine::ScanIndex index, refine::buildScanIndex(*scan, {}));
-    STATION_TRY(detail::projectContours(generic, index, options, fitted.provenance, capture, report));
+    if (scan->mesh == nullptr || scan->caster.triangleCount() != scan->mesh->triangles.size())
+      return Error(ErrorCode::kInvalidArgument,
+                   "post: the scan index is empty or does not match its mesh; build it with buildScanIndex");
+    STATION_TRY(detail::projectContours(generic, *scan, options, fitted.provenance, capture, report));
   }
   if (options.shoulderSpline) detail::shoulderSpline(generic, options, capture, report);
   // No step may fold the skin: where a triangle (in the default pose) turned against the generic body's

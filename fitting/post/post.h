@@ -4,6 +4,7 @@
 // shoulder rebuilt with a Hermite spline where projection went wrong, and the elbow and knee joint centres
 // moved to the centre of their contour with P' = P M M'^-1 so the skin does not move.
 
+#include <cstddef>
 #include <span>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "core/result.h"
 #include "fitting/avatar/avatar.h"
 #include "fitting/body/generic_body.h"
+#include "fitting/refine/scan_index.h"
 
 namespace station::post {
 
@@ -56,6 +58,13 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const Mesh* sca
                                avatar::FittedBody& fitted);
 // Same with explicit options.
 Result<PostReport> postProcess(const body::GenericBody& generic, const Mesh* scan, const PostOptions& options,
+                               avatar::FittedBody& fitted);
+// Same on a prepared scan index (refine::buildScanIndex; may be null), e.g. the one refinement used, so
+// the scan's acceleration structure is built once per session.
+Result<PostReport> postProcess(const body::GenericBody& generic, const refine::ScanIndex* scan,
+                               const PostOptions& options, avatar::FittedBody& fitted);
+// No scan (keeps postProcess(generic, nullptr, options, fitted) unambiguous).
+Result<PostReport> postProcess(const body::GenericBody& generic, std::nullptr_t, const PostOptions& options,
                                avatar::FittedBody& fitted);
 
 // Largest distance between the two copies of every seam pair for these positions (m), and the number of

@@ -9,25 +9,45 @@ namespace station::refine {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// A round that changes scale, rotation (rad) and translation (m) by less than this ends its ICP stage
+// (0.1 mm at one metre).
+constexpr double kConverged = 1e-4;
 
 struct Pair {
   Vec3 p, q, n;  // avatar point, scan point, scan normal
 };
 
-// Correspondences of surface-superior vertices to their closest scan points, gated by distance and normal
-// agreement, trimmed to the closest 90%.
-Result<std::vector<Pair>> correspondences(const body::GenericBody& generic, const ScanIndex& scan,
-                                          const avatar::FittedBody& fitted, double maxDistance) {
-  STATION_ASSIGN_OR_RETURN(const Mesh skin, avatar::captureMesh(generic, fitted));
+// Every kSampleStride-th surface-superior vertex takes part in alignment: the rigid and similarity fits
+// have 4-7 unknowns, a few thousand well spread correspondences determine them as well as all ten thousand.
+constexpr std::size_t kSampleStride = 3;
+// After the first round the search radius shrinks to this multiple of the previous round's trim distance
+// (never below kMinRadius): pairs farther than that are trimmed anyway, and a small radius lets the
+// closest-point queries cull most of the scan.
+constexpr double kRadiusFactor = 2.5;
+constexpr double kMinRadius = 0.015;
+constexpr double kCoarseRadius = 0.04;  // above this search radius alignment uses the coarse samples
+
+std::vector<std::uint32_t> alignmentSamples(const body::GenericBody& generic) {
   std::vector<std::uint32_t> ids;
-  std::vector<Vec3f> points;
-  for (std::size_t v = 0; v < skin.positions.size(); ++v) {
+  std::size_t k = 0;
+  for (std::size_t v = 0; v < generic.regions.size(); ++v) {
     if (body::isFeatureSuperior(generic.regions[v])) continue;
-    ids.push_back(static_cast<std::uint32_t>(v));
-    points.push_back(skin.positions[v].cast<float>());
+    if (k++ % kSampleStride == 0) ids.push_back(static_cast<std::uint32_t>(v));
   }
+  return ids;
+}
+
+// Correspondences of the sampled vertices to their closest scan points within `radius`, gated by normal
+// agreement, trimmed to the closest 90% (`cut` receives the trim distance).
+Result<std::vector<Pair>> correspondences(const body::GenericBody& generic, const ScanIndex& scan,
+                                          const avatar::FittedBody& fitted,
+                                          const std::vector<std::uint32_t>& ids, double radius, double& cut) {
+  STATION_ASSIGN_OR_RETURN(const Mesh skin, avatar::captureMesh(generic, fitted));
+  std::vector<Vec3f> points(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    points[i] = skin.positions[ids[i]].cast<float>();
   std::vector<ClosestPoint> closest(points.size());
-  scan.caster.closestPoints(points, static_cast<float>(maxDistance), closest);
+  scan.caster.closestPoints(points, static_cast<float>(radius), closest);
   std::vector<Pair> pairs;
   std::vector<double> dist;
   for (std::size_t i = 0; i < ids.size(); ++i) {
@@ -37,11 +57,12 @@ Result<std::vector<Pair>> correspondences(const body::GenericBody& generic, cons
     pairs.push_back({skin.positions[ids[i]], closest[i].point.cast<double>(), n.cast<double>()});
     dist.push_back(closest[i].distance);
   }
+  cut = radius;
   if (pairs.size() > 20) {
     std::vector<double> sorted = dist;
     const std::size_t k = sorted.size() * 9 / 10;
     std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
-    const double cut = sorted[k];
+    cut = sorted[k];
     std::vector<Pair> kept;
     for (std::size_t i = 0; i < pairs.size(); ++i)
       if (dist[i] <= cut) kept.push_back(pairs[i]);
@@ -79,13 +100,24 @@ void moveFitted(avatar::FittedBody& fitted, const Eigen::Matrix3d& rotation, con
 Result<AlignResult> alignToScan(const body::GenericBody& generic, const ScanIndex& scan,
                                 const RefineOptions& options, avatar::FittedBody& fitted) {
   AlignResult result;
+  const std::vector<std::uint32_t> ids = alignmentSamples(generic);
+  // While the radius is still wide (first rounds, body far off) a third of the samples does: the queries
+  // are then the most expensive and the fit the least precise anyway.
+  std::vector<std::uint32_t> coarse;
+  for (std::size_t i = 0; i < ids.size(); i += kSampleStride)
+    coarse.push_back(ids[i]);
+  double cut = options.alignMaxDistance;
+  auto radius = [&] { return std::clamp(kRadiusFactor * cut, kMinRadius, options.alignMaxDistance); };
+  auto samples = [&]() -> const std::vector<std::uint32_t>& {
+    return radius() > kCoarseRadius && coarse.size() >= 300 ? coarse : ids;
+  };
   Eigen::Matrix3d totalR = Eigen::Matrix3d::Identity();
   Vec3 totalT = Vec3::Zero();
   // Scale + translation, point-to-plane: minimise sum ((c + s (p - c) + t - q) . n)^2 (linear in s, t). The
   // first rounds solve the translation alone; each round changes the scale by at most 2 %.
   for (int it = 0; it < options.similarityIterations; ++it) {
     STATION_ASSIGN_OR_RETURN(const std::vector<Pair> pairs,
-                             correspondences(generic, scan, fitted, options.alignMaxDistance));
+                             correspondences(generic, scan, fitted, samples(), radius(), cut));
     if (pairs.size() < 50) break;
     const bool withScale = it >= 2;
     Vec3 c = Vec3::Zero();
@@ -114,12 +146,12 @@ Result<AlignResult> alignToScan(const body::GenericBody& generic, const ScanInde
     result.scale *= s;
     totalT = s * totalT + t;
     ++result.iterations;
-    if (withScale && std::abs(s - 1.0) < 1e-5 && x.tail<3>().norm() < 1e-5) break;
+    if (withScale && std::abs(s - 1.0) < kConverged && x.tail<3>().norm() < kConverged) break;
   }
   // Rigid point-to-plane: linearised rotation about the centroid.
   for (int it = 0; it < options.rigidIterations; ++it) {
     STATION_ASSIGN_OR_RETURN(const std::vector<Pair> pairs,
-                             correspondences(generic, scan, fitted, options.alignMaxDistance));
+                             correspondences(generic, scan, fitted, samples(), radius(), cut));
     if (pairs.size() < 50) break;
     Vec3 c = Vec3::Zero();
     for (const Pair& p : pairs)
@@ -147,10 +179,10 @@ Result<AlignResult> alignToScan(const body::GenericBody& generic, const ScanInde
     totalR = r * totalR;
     totalT = r * totalT + t;
     ++result.iterations;
-    if (angle < 1e-5 && x.tail<3>().norm() < 1e-5) break;
+    if (angle < kConverged && x.tail<3>().norm() < kConverged) break;
   }
   STATION_ASSIGN_OR_RETURN(const std::vector<Pair> last,
-                           correspondences(generic, scan, fitted, options.alignMaxDistance));
+                           correspondences(generic, scan, fitted, samples(), radius(), cut));
   result.meanDistance = meanDistance(last);
   result.correspondences = last.size();
   result.translation = totalT;

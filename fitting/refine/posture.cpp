@@ -11,34 +11,56 @@ namespace station::refine {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kRadiusFactor = 2.5;   // radius of the next pass / 90th percentile distance of this one
+constexpr double kMinRadius = 0.015;    // m
+constexpr double kCoarseRadius = 0.04;  // m: above this radius large sets are sampled sparsely
 
-// One corrected joint and the joints whose skin it is fitted with.
+// One corrected joint, the joints whose skin it is fitted with, and its level in the chain: joints of one
+// level lie in disjoint subtrees, so one capture skin serves the whole level.
 struct PostureJoint {
-  const char* joint;
-  std::vector<const char*> bodyOf;  // joints whose dominated vertices move rigidly with `joint`
+  std::string joint;
+  std::vector<std::string> bodyOf;  // joints whose dominated vertices move rigidly with `joint`
+  int level = 0;
+  bool extremity = false;  // hand or foot: its (feature-superior) skin is fitted where the scan is reliable
 };
 
+// Names of `joint` and every joint below it.
+std::vector<std::string> subtree(const std::string& joint) {
+  std::vector<std::string> out;
+  const int root = *hanim::jointIndex(joint);
+  for (int j = 0; j < hanim::kJointCount; ++j)
+    if (hanim::isAncestorOrSelf(root, j)) out.emplace_back(hanim::joints()[j].name);
+  return out;
+}
+
 const std::vector<PostureJoint>& postureJoints() {
-  static const std::vector<PostureJoint> list = {
-      {"vl5", {"vl5", "vl3", "vl1", "vt10", "vt6"}},
-      {"l_shoulder", {"l_shoulder"}},
-      {"r_shoulder", {"r_shoulder"}},
-      {"l_elbow", {"l_elbow"}},
-      {"r_elbow", {"r_elbow"}},
-      {"l_hip", {"l_hip"}},
-      {"r_hip", {"r_hip"}},
-      {"l_knee", {"l_knee"}},
-      {"r_knee", {"r_knee"}},
-  };
+  static const std::vector<PostureJoint> list = [] {
+    std::vector<PostureJoint> l = {{"vl5", {"vl5", "vl3", "vl1", "vt10", "vt6"}, 0, false}};
+    for (const std::string side : {"l_", "r_"}) {
+      l.push_back({side + "shoulder", {side + "shoulder"}, 1, false});
+      l.push_back({side + "hip", {side + "hip"}, 1, false});
+      l.push_back({side + "elbow", {side + "elbow"}, 2, false});
+      l.push_back({side + "knee", {side + "knee"}, 2, false});
+      // Hands and feet as rigid wholes, then each finger and the thumb from its base.
+      l.push_back({side + "wrist", subtree(side + "wrist"), 3, true});
+      l.push_back({side + "ankle", subtree(side + "ankle"), 3, true});
+      for (const char* finger : {"thumb2", "index1", "middle1", "ring1", "pinky1"})
+        l.push_back({side + finger, subtree(side + finger), 4, true});
+    }
+    std::stable_sort(l.begin(), l.end(),
+                     [](const PostureJoint& a, const PostureJoint& b) { return a.level < b.level; });
+    return l;
+  }();
   return list;
 }
 
-// Vertices whose summed weight on `joints` is at least minWeight, outside feature regions.
+// Vertices whose summed weight on `joints` is at least minWeight (outside feature regions unless
+// `features`).
 std::vector<std::uint32_t> dominated(const body::GenericBody& generic, const std::vector<int>& joints,
-                                     float minWeight) {
+                                     float minWeight, bool features) {
   std::vector<std::uint32_t> out;
   for (std::size_t v = 0; v < generic.weights.size(); ++v) {
-    if (body::isFeatureSuperior(generic.regions[v])) continue;
+    if (!features && body::isFeatureSuperior(generic.regions[v])) continue;
     float sum = 0;
     for (int k = 0; k < body::kMaxInfluences; ++k)
       if (std::find(joints.begin(), joints.end(), generic.weights[v].joints[k]) != joints.end())
@@ -72,35 +94,61 @@ Result<PostureResult> correctPosture(const body::GenericBody& generic, const Sca
   PostureResult result;
   std::vector<std::vector<std::uint32_t>> sets;
   std::vector<int> jointIds;
-  for (const PostureJoint& pj : postureJoints()) {
+  const std::vector<PostureJoint>& joints = postureJoints();
+  for (const PostureJoint& pj : joints) {
     std::vector<int> ids;
-    for (const char* name : pj.bodyOf)
+    for (const std::string& name : pj.bodyOf)
       ids.push_back(*hanim::jointIndex(name));
-    sets.push_back(dominated(generic, ids, 0.7f));
+    sets.push_back(dominated(generic, ids, 0.7f, pj.extremity));
     jointIds.push_back(*hanim::jointIndex(pj.joint));
     result.changes.push_back({pj.joint, 0.0, 0});
   }
+  // Search radius per joint: the full postureMaxDistance in the first pass, then kRadiusFactor times the
+  // 90th percentile distance of that joint's last pass (pairs beyond it are far in the tail anyway).
+  std::vector<double> radius(jointIds.size(), options.postureMaxDistance);
   std::vector<Eigen::Quaterniond> start = fitted.pose.rotations;
   const double maxAngle = options.postureMaxAngleDeg * kPi / 180.0;
   for (int pass = 0; pass < options.postureIterations; ++pass) {
+    Mesh skin;
+    std::vector<Vec3> centres;
     for (std::size_t j = 0; j < jointIds.size(); ++j) {
-      const std::vector<std::uint32_t>& set = sets[j];
+      if (j == 0 || joints[j].level != joints[j - 1].level) {
+        STATION_ASSIGN_OR_RETURN(skin, avatar::captureMesh(generic, fitted));
+        STATION_ASSIGN_OR_RETURN(centres, avatar::captureJointCentres(fitted));
+      }
+      // With the wide first-pass radius (the costly queries) every other vertex of a large set does.
+      std::vector<std::uint32_t> sparse;
+      if (radius[j] > kCoarseRadius && sets[j].size() >= 200)
+        for (std::size_t i = 0; i < sets[j].size(); i += 2)
+          sparse.push_back(sets[j][i]);
+      const std::vector<std::uint32_t>& set = sparse.empty() ? sets[j] : sparse;
+      const bool extremity = joints[j].extremity;
       if (set.size() < 10) continue;
-      STATION_ASSIGN_OR_RETURN(const Mesh skin, avatar::captureMesh(generic, fitted));
-      STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> centres, avatar::captureJointCentres(fitted));
       const Vec3 centre = centres[jointIds[j]];
       std::vector<Vec3f> points(set.size());
       for (std::size_t i = 0; i < set.size(); ++i)
         points[i] = skin.positions[set[i]].cast<float>();
       std::vector<ClosestPoint> closest(points.size());
-      scan.caster.closestPoints(points, static_cast<float>(options.postureMaxDistance), closest);
+      scan.caster.closestPoints(points, static_cast<float>(radius[j]), closest);
+      std::vector<float> found;
+      for (const ClosestPoint& c : closest)
+        if (c.found()) found.push_back(c.distance);
+      if (found.size() >= 30) {
+        const std::size_t k = found.size() * 9 / 10;
+        std::nth_element(found.begin(), found.begin() + k, found.end());
+        radius[j] = std::clamp(kRadiusFactor * found[k], kMinRadius, options.postureMaxDistance);
+      }
       Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
       Vec3 b = Vec3::Zero();
       std::size_t used = 0;
       for (std::size_t i = 0; i < set.size(); ++i) {
         if (!closest[i].found()) continue;
         const Vec3f& nf = scan.triangleNormals[closest[i].triangle];
-        if (nf.dot(skin.normals[set[i]]) < 0.5f) continue;
+        // Hands and feet: only where the scan is reliable (confident, normals agreeing closely).
+        if (nf.dot(skin.normals[set[i]]) < (extremity ? 0.8f : 0.5f)) continue;
+        if (extremity && scan.confidenceAt(closest[i].triangle, closest[i].u, closest[i].v) <
+                             static_cast<float>(options.minConfidence))
+          continue;
         const Vec3 n = nf.cast<double>();
         const Vec3 p = skin.positions[set[i]];
         const Vec3 row = (p - centre).cross(n);
@@ -109,7 +157,7 @@ Result<PostureResult> correctPosture(const body::GenericBody& generic, const Sca
         ++used;
       }
       result.changes[j].correspondences = used;
-      if (used < 30) continue;
+      if (used < (extremity ? 12u : 30u)) continue;
       // Damping keeps the poorly observed twist about the bone axis small.
       a += Eigen::Matrix3d::Identity() * (a.trace() * 0.02 + 1e-9);
       Vec3 w = a.ldlt().solve(b);

@@ -86,12 +86,14 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
   const auto nb = vertexNeighbours(n, generic.skin.triangles);
   const std::vector<std::uint8_t> adjacency = segmentAdjacency(generic);
   const std::vector<std::uint8_t> nearBoundary = nearSegmentBoundary(generic, 2);
-  std::vector<std::uint8_t> feature(n), notFeature(n);
+  std::vector<std::uint8_t> feature(n), notFeature(n), extremity(n);
   for (std::size_t v = 0; v < n; ++v) {
     feature[v] = body::isFeatureSuperior(generic.regions[v]) ? 1 : 0;
     notFeature[v] = 1 - feature[v];
+    extremity[v] = generic.regions[v] == body::Region::kHand || generic.regions[v] == body::Region::kFoot;
   }
   const float cosGate = static_cast<float>(std::cos(options.maxNormalAngleDeg * kPi / 180.0));
+  const float cosExtremity = static_cast<float>(std::cos(options.extremityMaxNormalAngleDeg * kPi / 180.0));
   const int segments = hanim::kJointCount;
 
   ProjectionResult result;
@@ -137,7 +139,14 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
         gate[v] = kSegment;
         continue;
       }
-      if (feature[v] && (conf < options.featureMinConfidence || std::abs(h.t) > options.featureMaxDistance)) {
+      if (extremity[v]) {
+        if (conf < options.extremityMinConfidence || std::abs(h.t) > options.extremityMaxDistance ||
+            scan.triangleNormals[h.triangle].dot(m.normals[v]) < cosExtremity) {
+          gate[v] = kFeatureGate;
+          continue;
+        }
+      } else if (feature[v] &&
+                 (conf < options.featureMinConfidence || std::abs(h.t) > options.featureMaxDistance)) {
         gate[v] = kFeatureGate;
         continue;
       }
@@ -187,33 +196,68 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
   }
   for (std::size_t v = 0; v < n; ++v)
     current[v] = photo[v] + displacement[v];
-  // Folds: a triangle whose normal turned against the photo-cloned one refuses its corners' hits; their
-  // displacement is diffused from the neighbours instead (a few passes, growing the refused set).
+  // Folds: a triangle whose normal turned against the photo-cloned one (capture pose), or whose rest
+  // shape (after inverse skinning) turned against the generic body's, refuses its corners' hits and
+  // those of their neighbours; their displacement is diffused from the remaining accepted vertices. Each
+  // pass grows the refused set; folds left after the last pass go back to the photo shape around them.
   const Mesh photoMesh = skinMesh(generic, photo);
-  for (int pass = 0; pass < 4; ++pass) {
-    Mesh m;
-    m.positions = current;
-    m.triangles = generic.skin.triangles;
-    std::vector<std::uint8_t> fixed(n, 0);
-    for (std::size_t v = 0; v < n; ++v)
-      fixed[v] = gate[v] == kAccepted ? 1 : 0;
-    std::size_t folded = 0;
-    for (std::size_t tri = 0; tri < m.triangles.size(); ++tri) {
-      if (triangleNormal(m, tri).dot(triangleNormal(photoMesh, tri)) >= 0) continue;
-      ++folded;
+  auto foldedTriangles = [&](const std::vector<Vec3>& pos) -> Result<std::vector<std::uint32_t>> {
+    STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, pos));
+    Mesh capture, restMesh;
+    capture.positions = pos;
+    capture.triangles = generic.skin.triangles;
+    restMesh.positions = rest;
+    restMesh.triangles = generic.skin.triangles;
+    std::vector<std::uint32_t> out;
+    for (std::size_t tri = 0; tri < capture.triangles.size(); ++tri)
+      if (triangleNormal(capture, tri).dot(triangleNormal(photoMesh, tri)) < 0 ||
+          triangleNormal(restMesh, tri).dot(triangleNormal(generic.skin, tri)) < 0)
+        out.push_back(static_cast<std::uint32_t>(tri));
+    return out;
+  };
+  constexpr int kFoldPasses = 6;      // diffusion passes with a growing refused set
+  constexpr int kFallbackPasses = 3;  // then photo-shape fall-backs with a growing radius
+  constexpr int kRampRings = 6;       // rings over which a fall-back fades back to the refined shape
+  for (int pass = 0; pass < kFoldPasses + kFallbackPasses; ++pass) {
+    STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> folded, foldedTriangles(current));
+    if (folded.empty()) break;
+    // Edge-ring distance of every vertex from the folded triangles (up to a limit).
+    const bool fallback = pass >= kFoldPasses;
+    const int core = fallback ? 2 + (pass - kFoldPasses) : 1 + pass / 2;
+    const int limit = fallback ? core + kRampRings : core;
+    std::vector<int> ring(n, -1);
+    std::vector<std::uint32_t> frontier;
+    for (std::uint32_t tri : folded)
       for (int k = 0; k < 3; ++k) {
-        const std::uint32_t v = m.triangles[tri][k];
-        if (gate[v] == kAccepted) gate[v] = kStep;
-        fixed[v] = 0;
-        for (std::uint32_t u : nb[v])
-          if (gate[u] == kAccepted) {
-            gate[u] = kStep;
-            fixed[u] = 0;
-          }
+        const std::uint32_t v = generic.skin.triangles[tri][k];
+        if (ring[v] < 0) {
+          ring[v] = 0;
+          frontier.push_back(v);
+        }
       }
+    for (int r = 1; r <= limit; ++r) {
+      std::vector<std::uint32_t> next;
+      for (std::uint32_t v : frontier)
+        for (std::uint32_t u : nb[v])
+          if (ring[u] < 0) {
+            ring[u] = r;
+            next.push_back(u);
+          }
+      frontier.swap(next);
     }
-    if (folded == 0) break;
-    diffuse(nb, fixed, options.blendIterations, displacement);
+    for (std::size_t v = 0; v < n; ++v)
+      if (ring[v] >= 0 && ring[v] <= core && gate[v] == kAccepted) gate[v] = kStep;
+    if (fallback) {
+      // Last resort: the photo shape within `core` rings, fading back to the refined shape over kRampRings.
+      for (std::size_t v = 0; v < n; ++v)
+        if (ring[v] >= 0)
+          displacement[v] *= std::clamp(static_cast<double>(ring[v] - core) / kRampRings, 0.0, 1.0);
+    } else {
+      std::vector<std::uint8_t> fixed(n, 0);
+      for (std::size_t v = 0; v < n; ++v)
+        fixed[v] = gate[v] == kAccepted ? 1 : 0;
+      diffuse(nb, fixed, options.blendIterations, displacement);
+    }
     for (std::size_t v = 0; v < n; ++v)
       current[v] = photo[v] + displacement[v];
   }

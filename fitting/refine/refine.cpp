@@ -63,9 +63,15 @@ ConfigSchema refineConfigSchema() {
   s.addDouble(p + "max_step", d.maxStep, 0.0005, 0.5, "m",
               "hits that differ from the neighbours' median distance by more are refused as spikes");
   s.addDouble(p + "feature_min_confidence", d.featureMinConfidence, 0.0, 1.0, "",
-              "scan confidence needed to move a feature-superior vertex (face features, hands, feet)");
+              "scan confidence needed to move a face-feature vertex (eyes, nose, mouth, ears)");
   s.addDouble(p + "feature_max_distance", d.featureMaxDistance, 0.0, 0.5, "m",
-              "largest move of a feature-superior vertex onto the scan");
+              "largest move of a face-feature vertex onto the scan");
+  s.addDouble(p + "extremity_min_confidence", d.extremityMinConfidence, 0.0, 1.0, "",
+              "scan confidence needed to move a hand or foot vertex onto the scan");
+  s.addDouble(p + "extremity_max_distance", d.extremityMaxDistance, 0.0, 0.5, "m",
+              "largest move of a hand or foot vertex onto the scan");
+  s.addDouble(p + "extremity_max_normal_angle_deg", d.extremityMaxNormalAngleDeg, 0.0, 180.0, "deg",
+              "hand/foot hits whose scan normal differs more from the vertex normal are refused");
   s.addInt(p + "projection_rounds", d.projectionRounds, 1, 10, "", "project, smooth, project again");
   s.addInt(p + "smoothing_iterations", d.smoothingIterations, 0, 100, "", "Laplacian passes between rounds");
   s.addDouble(p + "smoothing_weight", d.smoothingWeight, 0.01, 1.0, "", "step of each Laplacian pass");
@@ -97,6 +103,9 @@ Result<RefineOptions> refineOptionsFromConfig(const Config& c) {
   o.maxStep = c.getDouble(p + "max_step");
   o.featureMinConfidence = c.getDouble(p + "feature_min_confidence");
   o.featureMaxDistance = c.getDouble(p + "feature_max_distance");
+  o.extremityMinConfidence = c.getDouble(p + "extremity_min_confidence");
+  o.extremityMaxDistance = c.getDouble(p + "extremity_max_distance");
+  o.extremityMaxNormalAngleDeg = c.getDouble(p + "extremity_max_normal_angle_deg");
   o.projectionRounds = static_cast<int>(c.getInt(p + "projection_rounds"));
   o.smoothingIterations = static_cast<int>(c.getInt(p + "smoothing_iterations"));
   o.smoothingWeight = c.getDouble(p + "smoothing_weight");
@@ -124,6 +133,11 @@ Status checkRefineOptions(const RefineOptions& o) {
     return bad("min_confidence and feature_min_confidence must be in [0, 1]");
   if (!(o.maxStep > 0) || !(o.featureMaxDistance >= 0))
     return bad("max_step must be > 0, feature_max_distance >= 0");
+  if (!(o.extremityMinConfidence >= 0 && o.extremityMinConfidence <= 1) || !(o.extremityMaxDistance >= 0) ||
+      !(o.extremityMaxNormalAngleDeg >= 0 && o.extremityMaxNormalAngleDeg <= 180))
+    return bad(
+        "extremity_min_confidence must be in [0, 1], extremity_max_distance >= 0 and "
+        "extremity_max_normal_angle_deg in [0, 180]");
   if (o.projectionRounds < 1) return bad("projection_rounds must be >= 1");
   if (!(o.smoothingWeight > 0 && o.smoothingWeight <= 1)) return bad("smoothing_weight must be in (0, 1]");
   if (o.smoothingIterations < 0 || o.blendIterations < 0 || o.displacementSmoothing < 0)
@@ -138,6 +152,21 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const Mesh& 
   STATION_TRY(checkRefineOptions(options));
   STATION_TRY(avatar::checkFitted(generic, fitted));
   STATION_ASSIGN_OR_RETURN(const ScanIndex index, buildScanIndex(scan, confidence));
+  const double indexMs = msSince(start);
+  STATION_ASSIGN_OR_RETURN(RefineReport report, refineToScan(generic, index, options, fitted));
+  report.indexMs = indexMs;
+  report.totalMs = msSince(start);
+  return report;
+}
+
+Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIndex& index,
+                                  const RefineOptions& options, avatar::FittedBody& fitted) {
+  const auto start = std::chrono::steady_clock::now();
+  STATION_TRY(checkRefineOptions(options));
+  STATION_TRY(avatar::checkFitted(generic, fitted));
+  if (index.mesh == nullptr || index.caster.triangleCount() != index.mesh->triangles.size())
+    return Error(ErrorCode::kInvalidArgument,
+                 "refine: the scan index is empty or does not match its mesh; build it with buildScanIndex");
   RefineReport report;
   {
     STATION_ASSIGN_OR_RETURN(const std::vector<float> initial,
@@ -213,7 +242,11 @@ std::string refineReportJson(const RefineReport& r) {
                 {"rotation_deg", r.alignRotationDeg}};
   j["posture_max_change_deg"] = r.postureMaxChangeDeg;
   j["iterations"] = r.iterations;
-  j["ms"] = {{"align", r.alignMs}, {"posture", r.postureMs}, {"project", r.projectMs}, {"total", r.totalMs}};
+  j["ms"] = {{"index", r.indexMs},
+             {"align", r.alignMs},
+             {"posture", r.postureMs},
+             {"project", r.projectMs},
+             {"total", r.totalMs}};
   j["warnings"] = r.warnings;
   return j.dump(2);
 }

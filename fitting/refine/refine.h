@@ -15,6 +15,7 @@
 #include "core/result.h"
 #include "fitting/avatar/avatar.h"
 #include "fitting/body/generic_body.h"
+#include "fitting/refine/scan_index.h"
 
 namespace station::refine {
 
@@ -42,6 +43,12 @@ struct RefineOptions {
   // Feature-superior regions (body::isFeatureSuperior) accept a hit only when the scan is reliable there.
   double featureMinConfidence = 0.9;  // scan confidence needed in feature regions, [0, 1]
   double featureMaxDistance = 0.004;  // largest move of a feature vertex onto the scan (m)
+  // Hands and feet (feature-superior too) take the scan shape where it is reliable: confident, normals
+  // agreeing closely and the hit on the vertex's own (or a neighbouring) segment; face features keep the
+  // stricter feature gates above.
+  double extremityMinConfidence = 0.8;     // scan confidence needed on hands and feet, [0, 1]
+  double extremityMaxDistance = 0.015;     // largest move of a hand or foot vertex onto the scan (m)
+  double extremityMaxNormalAngleDeg = 35;  // largest scan/vertex normal angle on hands and feet (degrees)
   // Rounds and smoothing.
   int projectionRounds = 2;         // project, smooth, project again
   int smoothingIterations = 3;      // Laplacian smoothing passes of the skin between rounds
@@ -74,7 +81,7 @@ struct RefineReport {
   double alignRotationDeg = 0;           // rotation angle of the rigid step (degrees)
   double postureMaxChangeDeg = 0;        // largest joint rotation change made by posture correction
   int iterations = 0;                    // ICP + posture + projection rounds run
-  double alignMs = 0, postureMs = 0, projectMs = 0, totalMs = 0;  // timings (ms)
+  double indexMs = 0, alignMs = 0, postureMs = 0, projectMs = 0, totalMs = 0;  // timings (ms)
   std::vector<std::string> warnings;  // things the operator should know (low coverage, ...)
 };
 
@@ -86,6 +93,10 @@ struct RefineReport {
 Result<RefineReport> refineToScan(const body::GenericBody& generic, const Mesh& scan,
                                   std::span<const float> confidence, const RefineOptions& options,
                                   avatar::FittedBody& fitted);
+// Same on a prepared scan index (buildScanIndex), so the caller can share one index with post-processing
+// instead of building the scan's acceleration structure twice. report.indexMs is 0 here.
+Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIndex& scan,
+                                  const RefineOptions& options, avatar::FittedBody& fitted);
 
 // The report as JSON text (for report.json).
 std::string refineReportJson(const RefineReport& report);

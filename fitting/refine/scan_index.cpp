@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/parallel.h"
 #include "fitting/hanim/hanim.h"
 
 namespace station::refine {
@@ -40,8 +41,10 @@ Result<ScanIndex> buildScanIndex(const Mesh& scan, std::span<const float> confid
   STATION_ASSIGN_OR_RETURN(RayCaster caster, RayCaster::build(scan));
   ScanIndex index{&scan, confidence, {}, std::move(caster)};
   index.triangleNormals.resize(scan.triangles.size());
-  for (std::size_t t = 0; t < scan.triangles.size(); ++t)
-    index.triangleNormals[t] = triangleNormal(scan, t).cast<float>();
+  parallelFor(scan.triangles.size(), 16384, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t t = begin; t < end; ++t)
+      index.triangleNormals[t] = triangleNormal(scan, t).cast<float>();
+  });
   return index;
 }
 

@@ -437,9 +437,10 @@ Result<json> fitAndEvaluate(const body::GenericBody& g, const Mesh& truth,
     j["start_flipped_vs_generic_rest"] = flippedAgainst(sr, g.skin);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  STATION_ASSIGN_OR_RETURN(
-      const refine::RefineReport rr,
-      refine::refineToScan(g, scan.mesh, scan.confidence, refine::RefineOptions{}, fitted));
+  STATION_ASSIGN_OR_RETURN(const refine::ScanIndex scanIndex,
+                           refine::buildScanIndex(scan.mesh, scan.confidence));
+  STATION_ASSIGN_OR_RETURN(const refine::RefineReport rr,
+                           refine::refineToScan(g, scanIndex, refine::RefineOptions{}, fitted));
   const double refineMs = msSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
   {
@@ -448,7 +449,8 @@ Result<json> fitAndEvaluate(const body::GenericBody& g, const Mesh& truth,
     rr0.triangles = g.skin.triangles;
     j["refined_flipped_vs_generic_rest"] = flippedAgainst(rr0, g.skin);
   }
-  STATION_ASSIGN_OR_RETURN(const post::PostReport pr, post::postProcess(g, &scan.mesh, fitted));
+  STATION_ASSIGN_OR_RETURN(const post::PostReport pr,
+                           post::postProcess(g, &scanIndex, post::PostOptions{}, fitted));
   const double postMs = msSince(t1);
   const auto t2 = std::chrono::steady_clock::now();
   STATION_ASSIGN_OR_RETURN(const std::vector<measure::Measurement> mAvatar,
@@ -462,6 +464,25 @@ Result<json> fitAndEvaluate(const body::GenericBody& g, const Mesh& truth,
   j["post"] = json::parse(post::postReportJson(pr));
   std::vector<double> o, h, a;
   STATION_TRY(distances(fitted, o, h, a));
+  {
+    // Where the avatar is far from the truth: p95 of avatar -> truth per segment (every vertex).
+    STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> pos, avatar::capturePositions(g, fitted));
+    std::vector<Vec3f> pts(pos.size());
+    for (std::size_t v = 0; v < pos.size(); ++v)
+      pts[v] = pos[v].cast<float>();
+    std::vector<ClosestPoint> cp(pts.size());
+    truthCaster.closestPoints(pts, 1.0f, cp);
+    std::map<std::string, std::vector<double>> bySegment;
+    for (std::size_t v = 0; v < cp.size(); ++v) {
+      const int seg = g.grid[v].segment;
+      if (!cp[v].found() || seg < 0) continue;
+      bySegment[std::string(hanim::joints()[seg].segment)].push_back(cp[v].distance);
+    }
+    json segments = json::object();
+    for (auto& [name, d] : bySegment)
+      segments[name] = 1e3 * stats(d).p95;
+    j["avatar_to_truth_p95_mm_by_segment"] = segments;
+  }
   j["avatar_to_truth"] = {{"all", statsJson(stats(a))},
                           {"observed_surface", statsJson(stats(o))},
                           {"hole_surface", statsJson(stats(h))}};
@@ -471,15 +492,65 @@ Result<json> fitAndEvaluate(const body::GenericBody& g, const Mesh& truth,
     std::vector<std::uint8_t> used(truth.positions.size(), 0);
     for (const Tri& t : truth.triangles)
       used[t[0]] = used[t[1]] = used[t[2]] = 1;
+    // Truth vertices on a triangle the rig sees (the scan exists there).
+    std::vector<std::uint8_t> seen(truth.positions.size(), observed == nullptr ? 1 : 0);
+    for (std::size_t t = 0; observed != nullptr && t < truth.triangles.size(); ++t)
+      if ((*observed)[t])
+        for (int k = 0; k < 3; ++k)
+          seen[truth.triangles[t][k]] = 1;
     std::vector<Vec3f> pts;
+    std::vector<std::uint8_t> ptSeen;
     for (std::size_t v = 0; v < truth.positions.size(); ++v)
-      if (used[v]) pts.push_back(truth.positions[v].cast<float>());
+      if (used[v]) {
+        pts.push_back(truth.positions[v].cast<float>());
+        ptSeen.push_back(seen[v]);
+      }
     std::vector<ClosestPoint> cp(pts.size());
     ac.closestPoints(pts, 1.0f, cp);
-    std::vector<double> d;
-    for (const auto& c : cp)
-      if (c.found()) d.push_back(c.distance);
+    std::vector<double> d, dSeen;
+    std::map<std::string, std::size_t> farBySegment;  // truth points > 8 mm from the avatar, by its segment
+    std::size_t farSeen = 0, farUnseen = 0;
+    for (std::size_t i = 0; i < cp.size(); ++i) {
+      const ClosestPoint& c = cp[i];
+      if (!c.found()) continue;
+      d.push_back(c.distance);
+      if (ptSeen[i]) dSeen.push_back(c.distance);
+      if (c.distance > 0.008) {
+        ++farBySegment[std::string(hanim::joints()[g.triangleSegment[c.triangle]].segment)];
+        ++(ptSeen[i] ? farSeen : farUnseen);
+      }
+    }
     j["truth_to_avatar"] = statsJson(stats(d));
+    j["truth_to_avatar_seen"] = statsJson(stats(dSeen));
+    j["truth_to_avatar_far_by_segment"] = farBySegment;
+    j["truth_to_avatar_far"] = {{"seen", farSeen}, {"unseen", farUnseen}};
+    // Area-weighted: triangle centroids, p95 of the distance weighted by triangle area (the vertex figure
+    // above over-weights the densely meshed face and hands of the MakeHuman body).
+    std::vector<Vec3f> centroids(truth.triangles.size());
+    std::vector<double> area(truth.triangles.size());
+    for (std::size_t t = 0; t < truth.triangles.size(); ++t) {
+      const Tri& tri = truth.triangles[t];
+      const Vec3 a0 = truth.positions[tri[0]], a1 = truth.positions[tri[1]], a2 = truth.positions[tri[2]];
+      centroids[t] = ((a0 + a1 + a2) / 3.0).cast<float>();
+      area[t] = 0.5 * (a1 - a0).cross(a2 - a0).norm();
+    }
+    std::vector<ClosestPoint> cc(centroids.size());
+    ac.closestPoints(centroids, 1.0f, cc);
+    std::vector<std::pair<double, double>> weighted;
+    double total = 0;
+    for (std::size_t t = 0; t < cc.size(); ++t)
+      if (cc[t].found()) {
+        weighted.push_back({cc[t].distance, area[t]});
+        total += area[t];
+      }
+    std::sort(weighted.begin(), weighted.end());
+    double acc = 0, p95 = 0;
+    for (const auto& [dist, w] : weighted) {
+      acc += w;
+      p95 = dist;
+      if (acc >= 0.95 * total) break;
+    }
+    j["truth_to_avatar_area_p95_mm"] = 1e3 * p95;
   }
   // Structure.
   Mesh rest;
@@ -726,14 +797,31 @@ int main(int argc, char** argv) {
   // Speed: the same fit on a scan subdivided to at least 500k triangles.
   if (args.timing && timingScan) {
     Scan big = *timingScan;
-    while (big.mesh.triangles.size() < 500000)
+    while (4 * big.mesh.triangles.size() <= 500000)
       subdivide(big.mesh, big.confidence);
+    // Then evenly spaced triangles split at their centroid (1 -> 3, same surface) up to exactly 500k.
+    const std::size_t original = big.mesh.triangles.size(), splits = (500000 - original) / 2;
+    for (std::size_t k = 0; k < splits; ++k) {
+      const std::size_t t = k * original / splits;
+      const Tri tri = big.mesh.triangles[t];
+      const auto c = static_cast<std::uint32_t>(big.mesh.positions.size());
+      big.mesh.positions.push_back(
+          (big.mesh.positions[tri[0]] + big.mesh.positions[tri[1]] + big.mesh.positions[tri[2]]) / 3.0);
+      big.confidence.push_back((big.confidence[tri[0]] + big.confidence[tri[1]] + big.confidence[tri[2]]) /
+                               3);
+      big.mesh.triangles[t] = Tri(tri[0], tri[1], c);
+      big.mesh.triangles.emplace_back(tri[1], tri[2], c);
+      big.mesh.triangles.emplace_back(tri[2], tri[0], c);
+    }
     avatar::FittedBody f = *timingStart;
     const auto t0 = std::chrono::steady_clock::now();
-    auto rr = refine::refineToScan(g, big.mesh, big.confidence, refine::RefineOptions{}, f);
+    auto index = refine::buildScanIndex(big.mesh, big.confidence);
+    auto rr = index ? refine::refineToScan(g, *index, refine::RefineOptions{}, f)
+                    : Result<refine::RefineReport>(index.error());
     const double refineMs = msSince(t0);
     const auto t1 = std::chrono::steady_clock::now();
-    auto pr = rr ? post::postProcess(g, &big.mesh, f) : Result<post::PostReport>(rr.error());
+    auto pr =
+        rr ? post::postProcess(g, &*index, post::PostOptions{}, f) : Result<post::PostReport>(rr.error());
     const double postMs = msSince(t1);
     const auto t2 = std::chrono::steady_clock::now();
     auto mr = pr ? measure::measureAvatar(g, f) : Result<std::vector<measure::Measurement>>(pr.error());

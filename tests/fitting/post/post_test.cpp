@@ -106,6 +106,33 @@ TEST(Post, SeamsStuckTopologyKeptWithScan) {
   EXPECT_TRUE(avatar::checkFitted(generic(), fitted));
 }
 
+TEST(Post, SharedScanIndexGivesTheSameResult) {
+  avatar::FittedBody a = avatar::genericFitted(generic());
+  a.provenance.assign(a.provenance.size(), avatar::Provenance::kScan);
+  avatar::FittedBody b = a;
+  Mesh scan;
+  scan.positions = generic().skin.positions;
+  scan.triangles = generic().skin.triangles;
+  for (Vec3& p : scan.positions)
+    p *= 1.003;
+  auto ra = postProcess(generic(), &scan, a);
+  ASSERT_TRUE(ra) << ra.error().toString();
+  auto index = refine::buildScanIndex(scan, {});
+  ASSERT_TRUE(index);
+  auto rb = postProcess(generic(), &*index, PostOptions{}, b);
+  ASSERT_TRUE(rb) << rb.error().toString();
+  EXPECT_EQ(ra->verticesReprojected, rb->verticesReprojected);
+  EXPECT_GT(rb->verticesReprojected, 100u);
+  double worst = 0;
+  for (std::size_t v = 0; v < a.restPositions.size(); ++v)
+    worst = std::max(worst, (a.restPositions[v] - b.restPositions[v]).norm());
+  EXPECT_LT(worst, 1e-12);
+  // An index that does not match its mesh is refused.
+  const Mesh other;
+  index->mesh = &other;
+  EXPECT_FALSE(postProcess(generic(), &*index, PostOptions{}, b));
+}
+
 TEST(Post, ShoulderSplineRepairsADent) {
   avatar::FittedBody fitted = avatar::genericFitted(generic());
   const body::SkinSegment& yoke = generic().segments[*hanim::segmentIndex("t1")];

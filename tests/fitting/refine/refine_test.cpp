@@ -1,5 +1,6 @@
 // Refinement on synthetic scans made from the generic body: a scaled copy is reached exactly, holes keep
-// the photo shape and blend smoothly, arms never land on the torso, feature regions keep their shape.
+// the photo shape and blend smoothly, arms never land on the torso, feature regions keep their shape (hands
+// and feet take a reliable scan), a shared scan index changes nothing, the skin never folds.
 
 #include <gtest/gtest.h>
 
@@ -263,6 +264,106 @@ TEST(Refine, FeatureRegionsKeepPhotoShape) {
   EXPECT_LT(worstRough, 0.0005);
   EXPECT_LT(meanAlong, 0.005);  // about the 3 mm of the surrounding skin, not 11 mm
   EXPECT_GT(report->scanShare, 0.5);
+}
+
+TEST(Refine, HandsAndFeetTakeAReliableScan) {
+  // Scan 3 mm outside, every feature region a further 5 mm out, full confidence: hand and foot vertices land
+  // on the scan (within 1.5 mm), face features (8 mm > their 4 mm gate) keep the photo shape.
+  Mesh scan = genericScan(0.003);
+  const std::vector<Vec3f> n = computeVertexNormals(generic().skin);
+  auto extremity = [](body::Region r) { return r == body::Region::kHand || r == body::Region::kFoot; };
+  for (std::size_t v = 0; v < scan.positions.size(); ++v)
+    if (body::isFeatureSuperior(generic().regions[v])) scan.positions[v] += 0.005 * n[v].cast<double>();
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  auto report = refineToScan(generic(), scan, {}, projectionOnly(), fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  auto pos = avatar::capturePositions(generic(), fitted);
+  ASSERT_TRUE(pos);
+  std::size_t hands = 0, handsOnScan = 0, face = 0, faceKept = 0;
+  double handAlong = 0;
+  for (std::size_t v = 0; v < pos->size(); ++v) {
+    const body::Region r = generic().regions[v];
+    const double along = ((*pos)[v] - generic().skin.positions[v]).dot(n[v].cast<double>());
+    if (extremity(r)) {
+      ++hands;
+      handAlong += along;
+      if (fitted.provenance[v] == avatar::Provenance::kScan && std::abs(along - 0.008) < 0.0015)
+        ++handsOnScan;
+    } else if (body::isFeatureSuperior(r)) {
+      ++face;
+      if (fitted.provenance[v] == avatar::Provenance::kFeature) ++faceKept;
+    }
+  }
+  ASSERT_GT(hands, 500u);
+  EXPECT_GT(static_cast<double>(handsOnScan) / hands, 0.8);
+  EXPECT_GT(handAlong / hands, 0.006);
+  ASSERT_GT(face, 50u);
+  EXPECT_GT(static_cast<double>(faceKept) / face, 0.8);
+}
+
+TEST(Refine, SharedScanIndexGivesTheSameResult) {
+  Mesh scan = genericScan(0.004);
+  for (Vec3& p : scan.positions)
+    p *= 1.01;
+  avatar::FittedBody a = avatar::genericFitted(generic()), b = a;
+  auto ra = refineToScan(generic(), scan, {}, RefineOptions{}, a);
+  ASSERT_TRUE(ra) << ra.error().toString();
+  auto index = buildScanIndex(scan, {});
+  ASSERT_TRUE(index);
+  auto rb = refineToScan(generic(), *index, RefineOptions{}, b);
+  ASSERT_TRUE(rb) << rb.error().toString();
+  double worst = 0;
+  for (std::size_t v = 0; v < a.restPositions.size(); ++v)
+    worst = std::max(worst, (a.restPositions[v] - b.restPositions[v]).norm());
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(ra->indexMs, 0.0);
+  EXPECT_EQ(rb->indexMs, 0.0);
+  // An index that does not match its mesh is refused, not dereferenced.
+  const Mesh other;
+  index->mesh = &other;
+  EXPECT_FALSE(refineToScan(generic(), *index, RefineOptions{}, b));
+}
+
+TEST(Refine, NoFlippedTriangleAgainstTheGenericBody) {
+  // A rough scan (1.5 mm noise along the normal, a 2 cm dent over the chest) must not fold the skin: no
+  // triangle of the refined rest shape faces against the generic body's.
+  Mesh scan = genericScan(0.002);
+  const std::vector<Vec3f> n = computeVertexNormals(generic().skin);
+  std::uint64_t state = 12345;
+  auto noise = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5) * 2.0;
+  };
+  for (std::size_t v = 0; v < scan.positions.size(); ++v) {
+    scan.positions[v] += 0.0015 * noise() * n[v].cast<double>();
+    const Vec3& p = generic().skin.positions[v];
+    const double r = std::hypot(p.x(), p.y() - 1.3);
+    if (p.z() > 0 && r < 0.06) scan.positions[v] -= 0.02 * (1 - r / 0.06) * n[v].cast<double>();
+  }
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  auto report = refineToScan(generic(), scan, {}, projectionOnly(), fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  Mesh rest;
+  rest.positions = fitted.restPositions;
+  rest.triangles = generic().skin.triangles;
+  std::size_t flipped = 0;
+  for (std::size_t t = 0; t < rest.triangles.size(); ++t)
+    if (triangleNormal(rest, t).dot(triangleNormal(generic().skin, t)) < 0) ++flipped;
+  EXPECT_EQ(flipped, 0u);
+  EXPECT_GT(report->scanShare, 0.5);
+}
+
+TEST(Refine, ExtremityOptionsAreChecked) {
+  RefineOptions o;
+  o.extremityMinConfidence = 1.5;
+  EXPECT_FALSE(checkRefineOptions(o));
+  o = RefineOptions{};
+  o.extremityMaxNormalAngleDeg = 200;
+  EXPECT_FALSE(checkRefineOptions(o));
+  o = RefineOptions{};
+  o.extremityMaxDistance = -0.01;
+  EXPECT_FALSE(checkRefineOptions(o));
+  EXPECT_TRUE(checkRefineOptions(RefineOptions{}));
 }
 
 TEST(Refine, RefusesBadInput) {
