@@ -7,6 +7,7 @@
 #include "acquisition/store/raw_store.h"
 #include "core/fs.h"
 #include "core/meshio/mesh_io.h"
+#include "fitting/animation/skeleton.h"
 #include "fitting/avatar/avatar.h"
 #include "fitting/avatar/avatar_io.h"
 #include "fitting/export/export.h"
@@ -148,6 +149,14 @@ Result<json> runExportStage(const StageContext& context) {
   avatar.jointCentres = fitted.restJointCentres;
   avatar.texture = texture ? &*texture : nullptr;
   avatar.motion = &motion;
+  // The capture pose, kept as a named pose (the .glb's second animation, "capture_pose"; DESIGN 7.5).
+  animation::Motion capturePose;
+  capturePose.name = "capture_pose";
+  capturePose.joints = animation::hanimSkeleton().names;
+  capturePose.frameCount = 1;
+  capturePose.rotations = fitted.pose.rotations;
+  capturePose.rootTranslation = {fitted.pose.rootTranslation};
+  avatar.pose = &capturePose;
   avatar.name = config.getString("export.name");
   avatar.info = {{"session", context.sessionId}, {"generator", "station " STATION_VERSION}};
   json files = json::object();

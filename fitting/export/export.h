@@ -26,8 +26,11 @@ struct AvatarExport {
   std::vector<Vec3> positions;  // skin in the default pose, metres, one per structure vertex; empty = generic
   std::vector<Vec3> jointCentres;   // 71 joint centres in the default pose, metres; empty = generic
   std::vector<Rgb8> vertexColours;  // optional, one per vertex
-  const Image<std::uint8_t>* texture = nullptr;           // optional RGB atlas on the structure's UV layout
-  const animation::Motion* motion = nullptr;              // optional clip on H-Anim joint names
+  const Image<std::uint8_t>* texture = nullptr;  // optional RGB atlas on the structure's UV layout
+  const animation::Motion* motion = nullptr;     // optional clip on H-Anim joint names
+  // Optional named pose (one frame, e.g. the capture pose): the .glb carries it as a second animation named
+  // after the motion (a held pose); the .wrl/.x3d carry only `motion`.
+  const animation::Motion* pose = nullptr;
   std::string name = "avatar";                            // humanoid name (letters, digits, '_' and '-')
   std::vector<std::pair<std::string, std::string>> info;  // extra key=value info strings
 };

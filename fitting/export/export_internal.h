@@ -41,6 +41,7 @@ struct Model {
   std::vector<Rgb8> colours;                     // per vertex or empty
   const Image<std::uint8_t>* texture = nullptr;  // RGB or RGBA atlas, or null
   std::optional<Clip> clip;                      // the motion, when there is one that moves something
+  std::optional<Clip> pose;                      // the named pose as a held two-frame clip, or none
   std::string name;                              // humanoid name
   std::vector<std::string> info;                 // "key=value" strings, generic body version first
   std::size_t vertexCount() const { return positions.size(); }

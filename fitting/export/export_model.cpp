@@ -159,6 +159,14 @@ Result<Model> prepareModel(const AvatarExport& avatar) {
   if (avatar.motion) {
     STATION_ASSIGN_OR_RETURN(model.clip, makeClip(*avatar.motion));
   }
+  if (avatar.pose) {
+    if (avatar.pose->frameCount != 1) {
+      return Error(ErrorCode::kInvalidArgument, "export: the named pose '" + avatar.pose->name + "' has " +
+                                                    std::to_string(avatar.pose->frameCount) +
+                                                    " frames; a pose has exactly one");
+    }
+    STATION_ASSIGN_OR_RETURN(model.pose, makeClip(*avatar.pose));
+  }
   return model;
 }
 

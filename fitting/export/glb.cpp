@@ -276,8 +276,11 @@ Result<std::string> buildGlb(const detail::Model& m, const GlbExportOptions& opt
        {"primitives", {{{"attributes", attributes}, {"indices", indices}, {"material", 0}, {"mode", 4}}}},
        {"extras", {{"genericBodyVersion", b.version}}}}};
 
-  if (m.clip) {
-    const detail::Clip& clip = *m.clip;
+  // One glTF animation per clip: the motion first (what viewers play), then the named pose.
+  json animations = json::array();
+  for (const std::optional<detail::Clip>* source : {&m.clip, &m.pose}) {
+    if (!*source) continue;
+    const detail::Clip& clip = **source;
     std::vector<float> times;
     for (std::size_t k = 0; k < clip.frames; ++k)
       times.push_back(static_cast<float>(clip.time(k)));
@@ -305,10 +308,11 @@ Result<std::string> buildGlb(const detail::Model& m, const GlbExportOptions& opt
       channels.push_back(
           {{"sampler", samplers.size() - 1}, {"target", {{"node", 1}, {"path", "translation"}}}});
     }
-    gltf["animations"] = {{{"name", clip.name.empty() ? std::string("motion") : clip.name},
-                           {"samplers", samplers},
-                           {"channels", channels}}};
+    const std::string fallback = source == &m.clip ? "motion" : "pose";
+    animations.push_back(
+        {{"name", clip.name.empty() ? fallback : clip.name}, {"samplers", samplers}, {"channels", channels}});
   }
+  if (!animations.empty()) gltf["animations"] = animations;
 
   std::string& bin = buf.bin();
   while (bin.size() % 4)

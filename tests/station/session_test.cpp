@@ -65,6 +65,10 @@ void checkRunWritesEveryOutput(const Session& s) {
     EXPECT_TRUE(fs::exists(s.dir() / f)) << f;
   EXPECT_TRUE(fs::exists(s.dir() / "raw" / "t0_low" / "frame_0000.png"));
   EXPECT_TRUE(fs::exists(s.dir() / "raw" / "body_front" / "plate_0000.png"));
+  // The .glb keeps the capture pose as a named second animation.
+  const auto glb = readFile(s.dir() / "body" / "avatar.glb");
+  ASSERT_TRUE(glb) << glb.error().toString();
+  EXPECT_NE(glb->find("\"name\":\"capture_pose\""), std::string::npos);
   // The avatar has the generic structure: same vertex and triangle counts.
   auto avatar = readMesh(s.dir() / "body" / "avatar_capture.ply");
   ASSERT_TRUE(avatar) << avatar.error().toString();

@@ -30,6 +30,8 @@ set_tests_properties(export_fixture_write PROPERTIES LABELS fitting FIXTURES_SET
 station_viewer_checks(NAME export_walk
   WRL ${_export_out}/walk/avatar.wrl X3D ${_export_out}/walk/avatar.x3d GLB ${_export_out}/walk/avatar.glb
   JOINT l_shoulder DEPENDS fitting_export_files)
+# The .glb with a second animation (a named pose, as sessions write the capture pose).
+station_viewer_checks(NAME export_walk_pose GLB ${_export_out}/walk/avatar_pose.glb DEPENDS fitting_export_files)
 # view3dscene 4.2 expands nested PROTO instances slowly: tovrmlx3d shows each Segment copied once per
 # ancestor Joint (748 Shapes for 62 segment parts at LOA 2), and the .wrl took 55-60 s of CPU before its
 # first frame here, so its two .wrl checks get 300 s instead of the default 60 s.

@@ -25,6 +25,17 @@ int writeAll(const std::filesystem::path& dir, const animation::Motion& motion) 
   if (Status s = exporter::writeWrl(dir / "avatar.wrl", avatar); !s) return fail("wrl", s.error());
   if (Status s = exporter::writeX3d(dir / "avatar.x3d", avatar); !s) return fail("x3d", s.error());
   if (Status s = exporter::writeGlb(dir / "avatar.glb", avatar); !s) return fail("glb", s.error());
+  // The same with a named pose (the exports of a session carry the capture pose so): frame 1/3 of the clip.
+  animation::Motion pose;
+  pose.name = "capture_pose";
+  pose.joints = motion.joints;
+  pose.frameCount = 1;
+  const auto third = motion.frame(motion.frameCount / 3);
+  pose.rotations.assign(third.begin(), third.end());
+  pose.rootTranslation = {motion.rootTranslation[motion.frameCount / 3]};
+  exporter::AvatarExport posed = avatar;
+  posed.pose = &pose;
+  if (Status s = exporter::writeGlb(dir / "avatar_pose.glb", posed); !s) return fail("glb pose", s.error());
   const double middle = 0.5 * motion.durationSeconds();
   if (Status s = exporter::writePosedMeshAt(dir / "avatar_posed.ply", avatar, middle); !s)
     return fail("ply", s.error());

@@ -487,6 +487,54 @@ TEST(ExportGlb, ChunksAccessorsSkinAndAnimation) {
   }
 }
 
+// A named pose (the capture pose) is the .glb's second animation: a held pose whose keys are its rotations.
+TEST(ExportGlb, NamedPoseIsASecondAnimation) {
+  animation::Motion pose;
+  pose.name = "capture_pose";
+  pose.joints = animation::hanimSkeleton().names;
+  pose.frameCount = 1;
+  pose.rotations.assign(pose.joints.size(), Eigen::Quaterniond::Identity());
+  const std::size_t elbow = *animation::hanimSkeleton().find("l_elbow");
+  const Eigen::Quaterniond bent(Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitX()));
+  pose.rotations[elbow] = bent;
+  pose.rootTranslation = {Eigen::Vector3d(0.1, 0, -0.2)};
+  AvatarExport avatar = stretchedAvatar(&walk());
+  avatar.pose = &pose;
+  const Result<std::string> bytes = encodeGlb(avatar);
+  ASSERT_TRUE(bytes) << bytes.error().toString();
+  const Glb g = parseGlb(*bytes);
+  const json& animations = g.gltf["animations"];
+  ASSERT_EQ(animations.size(), 2u);
+  EXPECT_EQ(animations[0]["name"], walk().name);
+  const json& held = animations[1];
+  EXPECT_EQ(held["name"], "capture_pose");
+  bool sawElbow = false, sawRoot = false;
+  for (const json& ch : held["channels"]) {
+    const json& sampler = held["samplers"][ch["sampler"].get<int>()];
+    const int node = ch["target"]["node"].get<int>();
+    if (ch["target"]["path"] == "rotation" && node == 1 + static_cast<int>(elbow)) {
+      const std::vector<float> q = accessorData<float>(g, sampler["output"], 4);
+      ASSERT_EQ(q.size(), 8u);  // two identical keys
+      EXPECT_NEAR(q[0], bent.x(), 1e-6);
+      EXPECT_NEAR(q[3], bent.w(), 1e-6);
+      sawElbow = true;
+    }
+    if (ch["target"]["path"] == "translation") {
+      const std::vector<float> t = accessorData<float>(g, sampler["output"], 3);
+      EXPECT_NEAR(t[2], avatar.jointCentres[0].z() - 0.2, 1e-6);
+      sawRoot = true;
+    }
+  }
+  EXPECT_TRUE(sawElbow);
+  EXPECT_TRUE(sawRoot);
+  // A pose has one frame.
+  AvatarExport twoFrames = stretchedAvatar(&walk());
+  twoFrames.pose = &walk();
+  const Result<std::string> bad = encodeGlb(twoFrames);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message().find("exactly one"), std::string::npos) << bad.error().message();
+}
+
 TEST(ExportGlb, TextureDuplicatesSeamVerticesDeterministically) {
   AvatarExport avatar = genericAvatar(&walk());
   Image<std::uint8_t> atlas(64, 64, 3, 128);
