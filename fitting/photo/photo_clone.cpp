@@ -5,13 +5,17 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "core/log.h"
+#include "core/parallel.h"
 #include "fitting/hanim/hanim.h"
 #include "fitting/photo/plane_features.h"
+#include "fitting/photo/posture.h"
 #include "fitting/photo/shape_fit.h"
 #include "fitting/photo/silhouette.h"
 #include "fitting/photo/texture.h"
+#include "fitting/photo/view_checks.h"
 
 namespace station::photo {
 namespace {
@@ -19,12 +23,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
-// The plane region of each kind of view.
-PlaneMask planeFor(const ImageGray8& mask, const CameraModel& cam, bool side, double step) {
-  if (side) return resampleMask(mask, cam, 2, 0.0, -0.8, 0.8, -0.05, 2.3, step);
-  return resampleMask(mask, cam, 0, 0.0, -1.2, 1.2, -0.05, 2.3, step);
 }
 
 // Plane point (h, y) -> pixel of the view.
@@ -123,13 +121,24 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
     return Error(ErrorCode::kNotFound, "photo-cloning needs the 'front' view (body_front camera)");
   if (!byName.count("left") && !byName.count("right"))
     return Error(ErrorCode::kNotFound, "photo-cloning needs a side view ('left' or 'right')");
-  // 1. Silhouettes.
+  // 1. Silhouettes, the views in parallel (each with its own warnings, merged in view-name order).
+  std::vector<std::pair<std::string, const PhotoView*>> order(byName.begin(), byName.end());
+  std::vector<std::optional<Result<ViewSilhouette>>> found(order.size());
+  std::vector<std::vector<std::string>> viewWarnings(order.size());
+  parallelFor(order.size(), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::string& name = order[i].first;
+      const ViewKind kind = name.rfind("face_", 0) == 0 ? ViewKind::kFace : ViewKind::kBody;
+      found[i] = extractSilhouette(*order[i].second, name, kind, options, viewWarnings[i]);
+    }
+  });
   std::map<std::string, ViewSilhouette> sil;
-  for (const auto& [name, view] : byName) {
-    const ViewKind kind = name.rfind("face_", 0) == 0 ? ViewKind::kFace : ViewKind::kBody;
-    auto s = extractSilhouette(*view, name, kind, options, result.warnings);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const std::string& name = order[i].first;
+    result.warnings.insert(result.warnings.end(), viewWarnings[i].begin(), viewWarnings[i].end());
+    Result<ViewSilhouette>& s = *found[i];
     if (!s) {
-      if (kind == ViewKind::kFace || name == "back") {
+      if (name.rfind("face_", 0) == 0 || name == "back") {
         result.warnings.push_back(s.error().message() + " (view not used)");
         continue;
       }
@@ -145,8 +154,8 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
   const CameraModel& frontCam = byName["front"]->camera;
   const CameraModel& sideCam = byName[sideName]->camera;
   const double step = options.planeCellMetres;
-  const PlaneMask frontPlane = planeFor(sil["front"].mask, frontCam, false, step);
-  const PlaneMask sidePlane = planeFor(sil[sideName].mask, sideCam, true, step);
+  const PlaneMask frontPlane = viewPlane(sil["front"].mask, frontCam, false, step);
+  const PlaneMask sidePlane = viewPlane(sil[sideName].mask, sideCam, true, step);
   std::vector<PlaneFeature> pF = detectFrontFeatures(frontPlane);
   if (pF.empty())
     return Error(ErrorCode::kNotFound,
@@ -155,11 +164,6 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
   pF = mergeView("front", frontCam, frontPlane, pF, operatorFeatures, result.features);
   std::vector<PlaneFeature> pS = detectSideFeatures(sidePlane, pF);
   pS = mergeView(sideName, sideCam, sidePlane, pS, operatorFeatures, result.features);
-  if (sil.count("back")) {
-    const PlaneMask backPlane = planeFor(sil["back"].mask, byName["back"]->camera, false, step);
-    mergeView("back", byName["back"]->camera, backPlane, detectFrontFeatures(backPlane), operatorFeatures,
-              result.features);
-  }
   // Views swapped: the front silhouette must be wider than the side one at the armpits.
   {
     const PlaneFeature *la = findFeature(pF, "l_armpit"), *ra = findFeature(pF, "r_armpit");
@@ -186,51 +190,31 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
       }
     }
   }
+  // Mirrored side views (toes backwards) and a front photo taken from behind are errors.
+  STATION_TRY(checkSideOrientation(sidePlane, byName[sideName]->name));
+  const std::string otherSide = sideName == "left" ? "right" : "left";
+  if (sil.count(otherSide)) {
+    const PlaneMask otherPlane = viewPlane(sil[otherSide].mask, byName[otherSide]->camera, true, step);
+    STATION_TRY(checkSideOrientation(otherPlane, byName[otherSide]->name));
+  }
+  std::optional<PlaneMask> backPlane;
+  if (sil.count("back")) backPlane = viewPlane(sil["back"].mask, byName["back"]->camera, false, step);
+  if (sil.count("back") && sil.count("face_front")) {
+    STATION_TRY(checkFrontBack(*byName["front"], sil["front"].mask, *byName["back"], sil["back"].mask,
+                               *byName["face_front"], sil["face_front"].mask));
+  }
+  if (backPlane) {
+    mergeView("back", byName["back"]->camera, *backPlane, detectFrontFeatures(*backPlane), operatorFeatures,
+              result.features);
+  }
   result.timings.features = msSince(t1);
   const auto t2 = Clock::now();
-  // 3. Posture: limb angles of the photo minus those of the generic body posed with the first estimate.
-  const LimbAngles photoAngles = limbAngles(pF);
-  const std::vector<Vec3>& J = generic.jointCentres;
-  auto jointAngle = [&](int a, int b, int s) {
-    return std::atan2(s * (J[b].x() - J[a].x()), J[a].y() - J[b].y()) * 180.0 / M_PI;
-  };
-  Posture posture;
-  auto orZero = [](bool ok, double v) { return ok ? v : 0.0; };
-  posture.lShoulderAbductionDeg = orZero(photoAngles.lArmValid, photoAngles.lArm - jointAngle(25, 27, 1));
-  posture.rShoulderAbductionDeg = orZero(photoAngles.rArmValid, photoAngles.rArm - jointAngle(49, 51, -1));
-  posture.lHipAbductionDeg = orZero(photoAngles.lLegValid, photoAngles.lLeg - jointAngle(2, 4, 1));
-  posture.rHipAbductionDeg = orZero(photoAngles.rLegValid, photoAngles.rLeg - jointAngle(8, 10, -1));
-  std::vector<PlaneFeature> gF, gS;
-  // Elbow flexion: how far the hands stick out forward in the side view, photo against generic.
-  const double forearm = (J[26] - J[37]).norm();
-  const PlaneFeature* handP = findFeature(pS, "hand_front");
-  const int kPostureIterations = 4;
-  for (int iteration = 0; iteration < kPostureIterations; ++iteration) {
-    avatar::FittedBody posed = avatar::genericFitted(generic);
-    posed.pose = poseFromPosture(posture);
-    STATION_ASSIGN_OR_RETURN(std::vector<Vec3> cap, avatar::capturePositions(generic, posed));
-    const Mesh mesh = skinMesh(generic, std::move(cap));
-    gF = detectFrontFeatures(planeFor(meshSilhouette(mesh, frontCam), frontCam, false, step));
-    gS = detectSideFeatures(planeFor(meshSilhouette(mesh, sideCam), sideCam, true, step), gF);
-    if (iteration == kPostureIterations - 1) break;
-    const LimbAngles g = limbAngles(gF);
-    const PlaneFeature* handG = findFeature(gS, "hand_front");
-    if (handP && handG) {
-      const double flex = posture.lElbowFlexionDeg * M_PI / 180.0;
-      const double s = std::clamp(std::sin(flex) + (handP->hy.x() - handG->hy.x()) / forearm, 0.0, 0.98);
-      posture.lElbowFlexionDeg = posture.rElbowFlexionDeg = std::asin(s) * 180.0 / M_PI;
-    }
-    auto correct = [](double& v, bool ok1, double p, bool ok2, double q) {
-      // Damped and bounded: a detection that jumps between iterations must not run the pose away.
-      if (ok1 && ok2) v = std::clamp(v + std::clamp(0.8 * (p - q), -15.0, 15.0), -20.0, 120.0);
-    };
-    // The outward elbow bend (lBend) is measured but not applied: on the flexed MakeHuman arms the front-view
-    // wrist feature is not stable enough for it (it drove the bend the wrong way).
-    correct(posture.lShoulderAbductionDeg, photoAngles.lArmValid, photoAngles.lArm, g.lArmValid, g.lArm);
-    correct(posture.rShoulderAbductionDeg, photoAngles.rArmValid, photoAngles.rArm, g.rArmValid, g.rArm);
-    correct(posture.lHipAbductionDeg, photoAngles.lLegValid, photoAngles.lLeg, g.lLegValid, g.lLeg);
-    correct(posture.rHipAbductionDeg, photoAngles.rLegValid, photoAngles.rLeg, g.rLegValid, g.rLeg);
-  }
+  // 3. Posture: limb angles of the photo against those of the generic body posed with the estimate.
+  STATION_ASSIGN_OR_RETURN(PostureEstimate estimate,
+                           estimatePosture(generic, frontCam, sideCam, pF, pS, step));
+  const Posture& posture = estimate.posture;
+  const std::vector<PlaneFeature>& gF = estimate.genericFront;
+  const std::vector<PlaneFeature>& gS = estimate.genericSide;
   // 4. Rough fit (per-part scaling from the matched features), then the fine contour fit.
   if (logger("photo")->should_log(spdlog::level::debug)) {
     for (const PlaneFeature& f : pF) {

@@ -76,7 +76,8 @@ struct PhotoCloneResult {
 // Photo-clones the generic body. Needs "front" and one of "left"/"right"; "back", "face_front" and
 // "face_side" are used when present. operatorFeatures: points from an edited features.json; where given
 // they replace the automatic ones (and keep "source": "operator"). Errors name the view and the problem
-// (no person, two people, head/feet cut off, too dark, views swapped, bad camera or image size).
+// (no person, two people, head/feet cut off, too dark, front/side swapped, a mirrored side view, a front
+// photo taken from behind, bad camera or image size).
 Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<const PhotoView> views,
                                     const PhotoOptions& options, const Features* operatorFeatures = nullptr);
 

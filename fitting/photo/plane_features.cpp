@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace station::photo {
 namespace {
@@ -57,6 +59,33 @@ const Run* lateralRun(const std::vector<Run>& row, const Run& torso, int s) {
   return best;
 }
 
+// The run on side s of column xc (s = +1: mid beyond xc) nearest to it, else the run nearest xc.
+const Run* legRunOf(const std::vector<Run>& row, double xc, int s) {
+  const Run* best = nullptr;
+  for (const Run& run : row) {
+    if ((run.mid() - xc) * s <= 0) continue;
+    if (!best || std::abs(run.mid() - xc) < std::abs(best->mid() - xc)) best = &run;
+  }
+  return best ? best : runAt(row, xc);
+}
+
+// Least-squares line col = a + b row through (row, col) samples; false with fewer than 5.
+bool fitLine(const std::vector<Eigen::Vector2d>& pts, double& a, double& b) {
+  double sy = 0, sh = 0, syy = 0, syh = 0;
+  const double n = static_cast<double>(pts.size());
+  for (const Eigen::Vector2d& p : pts) {
+    sy += p.y();
+    sh += p.x();
+    syy += p.y() * p.y();
+    syh += p.y() * p.x();
+  }
+  const double den = n * syy - sy * sy;
+  if (pts.size() < 5 || std::abs(den) < 1e-9) return false;
+  b = (n * syh - sy * sh) / den;
+  a = (sh - b * sy) / n;
+  return true;
+}
+
 }  // namespace
 
 int PlaneMask::colOf(double h) const {
@@ -80,15 +109,91 @@ PlaneMask resampleMask(const ImageGray8& mask, const CameraModel& camera, int ax
   m.cols = std::max(1, static_cast<int>(std::ceil((hMax - hMin) / step)));
   m.rows = std::max(1, static_cast<int>(std::ceil((yMax - yMin) / step)));
   m.cells.assign(static_cast<std::size_t>(m.cols) * m.rows, 0);
-  for (int r = 0; r < m.rows; ++r) {
-    for (int c = 0; c < m.cols; ++c) {
-      auto p = camera.project(m.world(m.hOf(c), m.yOf(r)));
+  // The pixel of a cell centre is projected exactly at every kNode-th cell and interpolated bilinearly in
+  // between: the plane -> image map is smooth (near-affine for a plane facing the camera, plus the lens
+  // distortion), so the interpolation stays far below a pixel while projecting 64 times fewer points.
+  constexpr int kNode = 8;
+  const int nc = (m.cols + kNode - 1) / kNode + 1, nr = (m.rows + kNode - 1) / kNode + 1;
+  std::vector<Eigen::Vector2d> node(static_cast<std::size_t>(nc) * nr);
+  std::vector<std::uint8_t> nodeOk(node.size(), 0);
+  for (int j = 0; j < nr; ++j) {
+    for (int i = 0; i < nc; ++i) {
+      auto p = camera.project(m.world(m.hOf(i * kNode), m.yOf(j * kNode)));
       if (!p) continue;
-      const int u = static_cast<int>(std::floor(p->x())), v = static_cast<int>(std::floor(p->y()));
+      node[j * nc + i] = *p;
+      nodeOk[j * nc + i] = 1;
+    }
+  }
+  for (int r = 0; r < m.rows; ++r) {
+    const int j = r / kNode;
+    const double fy = static_cast<double>(r - j * kNode) / kNode;
+    for (int c = 0; c < m.cols; ++c) {
+      const int i = c / kNode;
+      const std::size_t n00 = static_cast<std::size_t>(j) * nc + i, n01 = n00 + 1, n10 = n00 + nc,
+                        n11 = n10 + 1;
+      Eigen::Vector2d px;
+      if (nodeOk[n00] && nodeOk[n01] && nodeOk[n10] && nodeOk[n11]) {
+        const double fx = static_cast<double>(c - i * kNode) / kNode;
+        px =
+            (1 - fy) * ((1 - fx) * node[n00] + fx * node[n01]) + fy * ((1 - fx) * node[n10] + fx * node[n11]);
+      } else {
+        auto p = camera.project(m.world(m.hOf(c), m.yOf(r)));
+        if (!p) continue;
+        px = *p;
+      }
+      const int u = static_cast<int>(std::floor(px.x())), v = static_cast<int>(std::floor(px.y()));
       if (mask.contains(u, v) && mask.at(u, v)) m.cells[r * m.cols + c] = 1;
     }
   }
   return m;
+}
+
+PlaneMask meshOnPlane(const Mesh& mesh, const Eigen::Vector3d& eye, int axis, double offset, double hMin,
+                      double hMax, double yMin, double yMax, double step) {
+  PlaneMask m;
+  m.axis = axis;
+  m.offset = offset;
+  m.h0 = hMin;
+  m.y0 = yMin;
+  m.step = step;
+  m.cols = std::max(1, static_cast<int>(std::ceil((hMax - hMin) / step)));
+  m.rows = std::max(1, static_cast<int>(std::ceil((yMax - yMin) / step)));
+  // Each vertex moves along its ray from the eye onto the plane; cells are filled by their centres, as
+  // resampleMask samples the image at the projections of the cell centres.
+  const int k = axis == 0 ? 2 : 0;  // the plane's normal axis
+  const int hAxis = axis == 0 ? 0 : 2;
+  constexpr int kShift = 4;
+  std::vector<cv::Point> cell(mesh.positions.size());
+  std::vector<std::uint8_t> valid(mesh.positions.size(), 0);
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    const Eigen::Vector3d d = mesh.positions[i] - eye;
+    if (std::abs(d[k]) < 1e-9) continue;
+    const double t = (offset - eye[k]) / d[k];
+    if (t <= 0) continue;
+    const Eigen::Vector3d p = eye + t * d;
+    const double c = (p[hAxis] - hMin) / step - 0.5, r = (p.y() - yMin) / step - 0.5;
+    cell[i] = cv::Point(static_cast<int>(std::lround(c * (1 << kShift))),
+                        static_cast<int>(std::lround(r * (1 << kShift))));
+    valid[i] = 1;
+  }
+  cv::Mat img = cv::Mat::zeros(m.rows, m.cols, CV_8U);
+  for (const Tri& t : mesh.triangles) {
+    if (!valid[t[0]] || !valid[t[1]] || !valid[t[2]]) continue;
+    const cv::Point pts[3] = {cell[t[0]], cell[t[1]], cell[t[2]]};
+    cv::fillConvexPoly(img, pts, 3, cv::Scalar(1), cv::LINE_8, kShift);
+  }
+  m.cells.assign(img.datastart, img.dataend);
+  return m;
+}
+
+PlaneMask viewPlane(const ImageGray8& mask, const CameraModel& cam, bool side, double step) {
+  if (side) return resampleMask(mask, cam, 2, 0.0, -0.8, 0.8, -0.15, 2.3, step);
+  return resampleMask(mask, cam, 0, 0.0, -1.2, 1.2, -0.15, 2.3, step);
+}
+
+PlaneMask viewPlaneOfMesh(const Mesh& mesh, const CameraModel& cam, bool side, double step) {
+  if (side) return meshOnPlane(mesh, cam.centreWorld(), 2, 0.0, -0.8, 0.8, -0.15, 2.3, step);
+  return meshOnPlane(mesh, cam.centreWorld(), 0, 0.0, -1.2, 1.2, -0.15, 2.3, step);
 }
 
 const PlaneFeature* findFeature(const std::vector<PlaneFeature>& features, const std::string& name) {
@@ -175,6 +280,56 @@ std::vector<PlaneFeature> detectFrontFeatures(const PlaneMask& m) {
       if (m.at(ca, r)) ya = r;
     S.acromion = {static_cast<double>(ca), static_cast<double>(ya)};
     add(p + "acromion", ca, ya, S.armpitConf);
+    // Upper-arm direction from the silhouette's outer edge on this side (the arm is always the outermost
+    // part there, also when it touches the torso): a line through the edge below the shoulder's round,
+    // over the rows the upper arm spans at the angle found (three rounds from 30 degrees).
+    {
+      double angle = 30.0 * M_PI / 180.0, ea = 0, eb = 0;
+      bool okEdge = false;
+      int r0 = 0, r1 = 0;
+      for (int round = 0; round < 3; ++round) {
+        r0 = static_cast<int>(ya - 0.035 * H);
+        r1 = static_cast<int>(ya - (0.035 + 0.12 * std::cos(angle)) * H);
+        std::vector<Eigen::Vector2d> edge;
+        for (int r = std::min(r0, top); r >= std::max(r1, bottom); --r) {
+          if (rows[r].empty()) continue;
+          edge.push_back({s > 0 ? rows[r].back().b + 0.5 : rows[r].front().a - 0.5, static_cast<double>(r)});
+        }
+        if (!fitLine(edge, ea, eb)) break;
+        okEdge = true;
+        angle = std::clamp(std::atan(-s * eb), 0.0, 80.0 * M_PI / 180.0);
+      }
+      if (okEdge) {
+        add(p + "arm_edge_top", ea + eb * r0, r0, 0.7);
+        add(p + "arm_edge_bottom", ea + eb * r1, r1, 0.7);
+        // The forearm's outer edge: the rows below the elbow (at 0.2 H along the upper arm) down to the
+        // wrist, with the forearm's own angle (three rounds from the upper arm's).
+        const int f0 = static_cast<int>(ya - 0.21 * std::cos(angle) * H);
+        double fAngle = angle, fa = 0, fb = 0;
+        int f1 = f0;
+        bool okFore = false;
+        for (int round = 0; round < 3; ++round) {
+          f1 = static_cast<int>(f0 - 0.1 * std::cos(fAngle) * H);
+          std::vector<Eigen::Vector2d> edge;
+          // The edge ends where it jumps (the hand ends, the hip or thigh takes over).
+          const double maxJump = std::max(2.0, 0.012 / m.step);
+          for (int r = std::min(f0, top); r >= std::max(f1, bottom); --r) {
+            if (rows[r].empty()) break;
+            const double e = s > 0 ? rows[r].back().b + 0.5 : rows[r].front().a - 0.5;
+            if (!edge.empty() && std::abs(e - edge.back().x()) > maxJump) break;
+            edge.push_back({e, static_cast<double>(r)});
+          }
+          if (edge.size() < static_cast<std::size_t>(0.04 * H)) break;
+          if (!fitLine(edge, fa, fb)) break;
+          okFore = true;
+          fAngle = std::clamp(std::atan(-s * fb), 0.0, 80.0 * M_PI / 180.0);
+        }
+        if (okFore) {
+          add(p + "forearm_edge_top", fa + fb * f0, f0, 0.5);
+          add(p + "forearm_edge_bottom", fa + fb * f1, f1, 0.5);
+        }
+      }
+    }
     // Arm samples: lateral runs from the armpit down.
     struct Sample {
       Eigen::Vector2d mid;
@@ -183,7 +338,8 @@ std::vector<PlaneFeature> detectFrontFeatures(const PlaneMask& m) {
     };
     std::vector<Sample> arm;
     for (int r = S.armpit; r >= bottom; --r) {
-      const Run* t = runAt(rows[r], xc);
+      // Below the crotch the body beside the hand is the leg on this side (not the other leg).
+      const Run* t = r >= crotch ? runAt(rows[r], xc) : legRunOf(rows[r], xc, s);
       const Run* l = t ? lateralRun(rows[r], *t, s) : nullptr;
       if (!l) {
         if (arm.size() > 5) break;

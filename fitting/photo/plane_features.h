@@ -10,6 +10,7 @@
 
 #include "core/camera.h"
 #include "core/image.h"
+#include "core/mesh.h"
 
 namespace station::photo {
 
@@ -33,6 +34,19 @@ struct PlaneMask {
 PlaneMask resampleMask(const ImageGray8& mask, const CameraModel& camera, int axis, double offset,
                        double hMin, double hMax, double yMin, double yMax, double step);
 
+// The mesh's silhouette as a camera at `eye` sees it, straight on a plane region (same grid as
+// resampleMask): every vertex is moved along its ray from the eye onto the plane and the triangles are
+// filled. Equals resampleMask of the mesh's rendered silhouette without rendering the image.
+PlaneMask meshOnPlane(const Mesh& mesh, const Eigen::Vector3d& eye, int axis, double offset, double hMin,
+                      double hMax, double yMin, double yMax, double step);
+
+// The plane region features are detected on: front/back views the plane z = 0 (x in [-1.2, 1.2] m), side
+// views the plane x = 0 (z in [-0.8, 0.8] m), y in [-0.15, 2.3] m (the toes reach below the floor line); from
+// a view's silhouette image ...
+PlaneMask viewPlane(const ImageGray8& mask, const CameraModel& camera, bool side, double step);
+// ... or from a mesh seen by the view's camera (no image rendered).
+PlaneMask viewPlaneOfMesh(const Mesh& mesh, const CameraModel& camera, bool side, double step);
+
 // A feature on the plane: (h, y) in metres.
 struct PlaneFeature {
   std::string name;
@@ -41,7 +55,9 @@ struct PlaneFeature {
 };
 
 // Front/back silhouette features: top_of_head, neck_l/neck_r, l_/r_acromion, l_/r_armpit, l_/r_elbow,
-// l_/r_wrist, l_/r_fingertip, l_/r_arm_axis_top/_bottom (ends of the arm's centreline fit), waist_l/waist_r,
+// l_/r_wrist, l_/r_fingertip, l_/r_arm_axis_top/_bottom (ends of the arm's centreline fit),
+// l_/r_arm_edge_top/_bottom and l_/r_forearm_edge_top/_bottom (line fits of the upper arm's and forearm's
+// outer silhouette edge, found also when the arm touches the torso), waist_l/waist_r,
 // hip_l/hip_r, crotch, l_/r_thigh, l_/r_knee, l_/r_ankle, sole. l_ is the visitor's left (+x). Empty when the
 // mask is empty.
 std::vector<PlaneFeature> detectFrontFeatures(const PlaneMask& mask);

@@ -134,14 +134,16 @@ animation::Pose poseFromPosture(const Posture& q) {
 
 LimbAngles limbAngles(const std::vector<PlaneFeature>& f) {
   LimbAngles a;
-  a.lArm = angleFrom(pt(f, "l_arm_axis_top"), pt(f, "l_arm_axis_bottom"), 1);
-  a.rArm = angleFrom(pt(f, "r_arm_axis_top"), pt(f, "r_arm_axis_bottom"), -1);
+  a.lArm = angleFrom(pt(f, "l_arm_edge_top"), pt(f, "l_arm_edge_bottom"), 1);
+  a.rArm = angleFrom(pt(f, "r_arm_edge_top"), pt(f, "r_arm_edge_bottom"), -1);
+  a.lArmAxis = angleFrom(pt(f, "l_arm_axis_top"), pt(f, "l_arm_axis_bottom"), 1);
+  a.rArmAxis = angleFrom(pt(f, "r_arm_axis_top"), pt(f, "r_arm_axis_bottom"), -1);
   a.lLeg = angleFrom(pt(f, "l_thigh"), pt(f, "l_ankle"), 1);
   a.rLeg = angleFrom(pt(f, "r_thigh"), pt(f, "r_ankle"), -1);
-  a.lBend =
-      angleFrom(pt(f, "l_elbow"), pt(f, "l_wrist"), 1) - angleFrom(pt(f, "l_acromion"), pt(f, "l_elbow"), 1);
-  a.rBend = angleFrom(pt(f, "r_elbow"), pt(f, "r_wrist"), -1) -
-            angleFrom(pt(f, "r_acromion"), pt(f, "r_elbow"), -1);
+  a.lBend = angleFrom(pt(f, "l_forearm_edge_top"), pt(f, "l_forearm_edge_bottom"), 1) - a.lArm;
+  a.rBend = angleFrom(pt(f, "r_forearm_edge_top"), pt(f, "r_forearm_edge_bottom"), -1) - a.rArm;
+  a.lBendValid = std::isfinite(a.lBend);
+  a.rBendValid = std::isfinite(a.rBend);
   a.lArmValid = std::isfinite(a.lArm);
   a.rArmValid = std::isfinite(a.rArm);
   a.lLegValid = std::isfinite(a.lLeg);

@@ -23,12 +23,16 @@ struct FitView {
 // The pose of the generic skeleton for a posture (shoulders, elbows, hips), root translation zero.
 animation::Pose poseFromPosture(const Posture& posture);
 
-// Posture angles measured on front features (plane coordinates): arm angle along the arm axis line and leg
-// angle thigh -> ankle from the vertical, degrees (left/right of the visitor, + = away from the body).
+// Posture angles measured on front features (plane coordinates): arm angle along the upper arm's outer
+// edge and leg angle thigh -> ankle from the vertical, degrees (left/right of the visitor, + = away from the
+// body).
 struct LimbAngles {
   double lArm = 0, rArm = 0, lLeg = 0, rLeg = 0;
-  double lBend = 0, rBend = 0;  // forearm angle minus upper-arm angle (+ = outward), degrees
+  double lArmAxis = 0,
+         rArmAxis = 0;          // arm angle along the centreline of the arm apart from the torso (NaN: none)
+  double lBend = 0, rBend = 0;  // forearm edge angle minus upper-arm edge angle (+ = outward), degrees
   bool lArmValid = false, rArmValid = false, lLegValid = false, rLegValid = false;
+  bool lBendValid = false, rBendValid = false;
 };
 LimbAngles limbAngles(const std::vector<PlaneFeature>& front);
 

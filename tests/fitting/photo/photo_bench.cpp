@@ -5,6 +5,12 @@
 // (median of $STATION_PHOTO_BENCH_RUNS runs, default 3). Writes one JSON per case and a summary to
 // $STATION_PHOTO_BENCH_DIR (default
 // ./photo_bench), plus a side-by-side PNG (photo | textured avatar preview) per case.
+// Also per case: the fitted arms' shoulder abduction and elbow flexion against the true skeleton's, the
+// surface distance per region and each joint's offset (fitted - true). $STATION_PHOTO_BENCH_POSES: "all"
+// adds five arm postures (MakeHuman rest arms raised/lowered by -25..0 degrees, elbows bent 0..30 degrees,
+// legs apart) to a_pose and arms_out, or a comma list of pose names; $STATION_PHOTO_BENCH_DIFF=1 writes
+// silhouette difference PNGs (red: photo only, green: avatar only). Columns sil_ms (the silhouette
+// extraction alone, the stage's floor) and time_ms (the whole stage) are printed side by side.
 // Usage: photo_bench [body,...]   (default: all six presets)
 #include <nlohmann/json.hpp>
 
@@ -21,6 +27,7 @@
 #include "core/render/render.h"
 #include "fitting/photo/photo_clone.h"
 #include "sim/booth.h"
+#include "tests/fitting/photo/arm_angles.h"
 #include "tests/support/test_data.h"
 
 namespace station {
@@ -39,9 +46,40 @@ std::vector<PoseCase> poses() {
     r.angleDeg = deg;
     return r;
   };
-  return {{"a_pose", {}},
-          {"arms_out",
-           {single("l_shoulder", 20), single("r_shoulder", 20), single("l_hip", 5), single("r_hip", 5)}}};
+  // Arms raised or lowered from the MakeHuman rest pose, elbows bent forward, legs apart.
+  auto arms = [&](const char* name, double shoulder, double elbow, double hip) {
+    PoseCase c{name, {single("l_shoulder", shoulder), single("r_shoulder", shoulder)}};
+    if (elbow != 0) {
+      c.rotations.push_back(single("l_elbow", elbow));
+      c.rotations.push_back(single("r_elbow", elbow));
+    }
+    if (hip != 0) {
+      c.rotations.push_back(single("l_hip", hip));
+      c.rotations.push_back(single("r_hip", hip));
+    }
+    return c;
+  };
+  std::vector<PoseCase> all = {
+      {"a_pose", {}},
+      {"arms_out",
+       {single("l_shoulder", 20), single("r_shoulder", 20), single("l_hip", 5), single("r_hip", 5)}}};
+  const char* env = std::getenv("STATION_PHOTO_BENCH_POSES");
+  if (env && *env) {
+    all.push_back(arms("abd_m25_el0", -25, 0, 0));
+    all.push_back(arms("abd_m15_el15", -15, 15, 6));
+    all.push_back(arms("abd_m5_el30", -5, 30, 0));
+    all.push_back(arms("abd_0_el15", 0, 15, 8));
+    all.push_back(arms("abd_m25_el30", -25, 30, 4));
+    if (std::string(env) != "all") {
+      std::vector<PoseCase> chosen;
+      std::stringstream ss(env);
+      for (std::string name; std::getline(ss, name, ',');)
+        for (const PoseCase& c : all)
+          if (c.name == name) chosen.push_back(c);
+      return chosen;
+    }
+  }
+  return all;
 }
 
 // The photo views of a booth.
@@ -103,8 +141,8 @@ int run(int argc, char** argv) {
   std::filesystem::create_directories(outDir);
   const body::GenericBody& generic = body::buildGenericBody();
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
-  std::printf("%-18s %-9s %7s %7s %9s %9s %9s %8s  %s\n", "body", "pose", "IoU_f", "IoU_s", "joint_mm",
-              "surf_mm", "surf95_mm", "time_ms", "warnings");
+  std::printf("%-18s %-14s %7s %7s %9s %9s %9s %8s %7s %6s %6s  %s\n", "body", "pose", "IoU_f", "IoU_s",
+              "joint_mm", "surf_mm", "surf95_mm", "time_ms", "sil_ms", "abd_e", "flx_e", "warnings");
   for (const std::string& bodyName : bodies) {
     for (const PoseCase& pose : poses()) {
       sim::SimOptions o;
@@ -157,7 +195,20 @@ int run(int argc, char** argv) {
       for (const photo::ViewSilhouette& s : result->silhouettes) {
         for (const photo::PhotoView& v : views) {
           if (photo::canonicalViewName(v.name) != s.view) continue;
-          iou[s.view] = photo::maskIoU(photo::meshSilhouette(*mesh, v.camera), s.mask);
+          const ImageGray8 fittedMask = photo::meshSilhouette(*mesh, v.camera);
+          iou[s.view] = photo::maskIoU(fittedMask, s.mask);
+          if (std::getenv("STATION_PHOTO_BENCH_DIFF") && (s.view == "front" || s.view == "left")) {
+            // Red: photo silhouette only, green: avatar only, grey: both.
+            ImageRgb8 diff(s.mask.width(), s.mask.height(), 3, 0);
+            for (int y = 0; y < diff.height(); ++y)
+              for (int x = 0; x < diff.width(); ++x) {
+                const bool a = s.mask.at(x, y) != 0, b = fittedMask.at(x, y) != 0;
+                diff.at(x, y, 0) = a ? (b ? 128 : 255) : 0;
+                diff.at(x, y, 1) = b ? (a ? 128 : 255) : 0;
+                diff.at(x, y, 2) = a && b ? 128 : 0;
+              }
+            (void)writePng(outDir / ("diff_" + bodyName + "_" + pose.name + "_" + s.view + ".png"), diff);
+          }
         }
       }
       // Joint centres.
@@ -167,13 +218,33 @@ int run(int argc, char** argv) {
       double jointSum = 0;
       int jointCount = 0;
       nlohmann::ordered_json joints = nlohmann::ordered_json::object();
+      nlohmann::ordered_json jointOffsets = nlohmann::ordered_json::object();  // fitted - true, mm
       for (const sim::NamedPoint& t : (*booth)->body().joints) {
         auto it = fitted.find(t.name);
         if (it == fitted.end()) continue;
         const double e = (it->second - t.position).norm();
         joints[t.name] = std::round(e * 1e4) / 10.0;
+        const Vec3 off = 1000.0 * (it->second - t.position);
+        jointOffsets[t.name] = {std::round(off.x()), std::round(off.y()), std::round(off.z())};
         jointSum += e;
         ++jointCount;
+      }
+      // Arm posture: the fitted skeleton's arm angles against the true ones.
+      std::map<std::string, Vec3> truthJoints;
+      for (const sim::NamedPoint& t : (*booth)->body().joints)
+        truthJoints[t.name] = t.position;
+      nlohmann::ordered_json arms = nlohmann::ordered_json::object();
+      double worstAbd = 0, worstFlex = 0;
+      for (int side : {1, -1}) {
+        const auto ta = photo::testing::armAngles(truthJoints, side);
+        const auto fa = photo::testing::armAngles(fitted, side);
+        if (!ta || !fa) continue;
+        arms[side > 0 ? "left" : "right"] = {{"true_abduction_deg", ta->abductionDeg},
+                                             {"fitted_abduction_deg", fa->abductionDeg},
+                                             {"true_flexion_deg", ta->flexionDeg},
+                                             {"fitted_flexion_deg", fa->flexionDeg}};
+        worstAbd = std::max(worstAbd, std::abs(ta->abductionDeg - fa->abductionDeg));
+        worstFlex = std::max(worstFlex, std::abs(ta->flexionDeg - fa->flexionDeg));
       }
       // Avatar -> truth surface distance at every avatar vertex.
       std::vector<Eigen::Vector3f> pts;
@@ -184,6 +255,27 @@ int run(int argc, char** argv) {
       std::vector<double> d;
       for (const ClosestPoint& c : cps)
         if (c.found()) d.push_back(c.distance);
+      // Mean distance per region (segments by joint: head/neck, torso, arms, hands, legs, feet).
+      auto regionOf = [](int joint) -> const char* {
+        if ((joint >= 5 && joint <= 7) || (joint >= 11 && joint <= 13)) return "feet";
+        if ((joint >= 2 && joint <= 4) || (joint >= 8 && joint <= 10)) return "legs";
+        if (joint >= 20 && joint <= 24) return "head_neck";
+        if ((joint >= 27 && joint <= 48) || joint >= 51) return "hands";
+        if (joint == 25 || joint == 26 || joint == 49 || joint == 50) return "arms";
+        return "torso";
+      };
+      std::map<std::string, std::pair<double, int>> regions;
+      for (std::size_t seg = 0; seg < generic.segments.size(); ++seg) {
+        for (std::uint32_t v : generic.segments[seg].vertices) {
+          if (!cps[v].found()) continue;
+          auto& acc = regions[regionOf(static_cast<int>(seg))];
+          acc.first += cps[v].distance;
+          acc.second += 1;
+        }
+      }
+      nlohmann::ordered_json regionMm = nlohmann::ordered_json::object();
+      for (const auto& [name, acc] : regions)
+        regionMm[name] = std::round(10000.0 * acc.first / std::max(1, acc.second)) / 10.0;
       std::sort(d.begin(), d.end());
       double mean = 0;
       for (double x : d)
@@ -196,8 +288,10 @@ int run(int argc, char** argv) {
       j["iou_side"] = iou["left"];
       j["joint_mean_mm"] = jointMean * 1000.0;
       j["joint_error_mm"] = joints;
+      j["joint_offset_mm"] = jointOffsets;
       j["surface_mean_mm"] = mean * 1000.0;
       j["surface_p95_mm"] = p95 * 1000.0;
+      j["surface_region_mean_mm"] = regionMm;
       j["time_ms_median"] = timeMs;
       j["runs"] = runs;
       j["timings_ms"] = {{"silhouettes", result->timings.silhouettes},
@@ -209,6 +303,9 @@ int run(int argc, char** argv) {
       const photo::Posture& q = result->features.posture;
       j["posture_deg"] = {q.lShoulderAbductionDeg, q.rShoulderAbductionDeg, q.lElbowFlexionDeg,
                           q.rElbowFlexionDeg,      q.lHipAbductionDeg,      q.rHipAbductionDeg};
+      j["arms"] = arms;
+      j["arm_abduction_error_deg"] = worstAbd;
+      j["elbow_flexion_error_deg"] = worstFlex;
       j["warnings"] = result->warnings;
       j["targets"] = {{"iou", 0.97}, {"joint_mean_mm", 25}, {"surface_mean_mm", 12}, {"time_ms", 300}};
       const std::string stem = "photo_" + bodyName + "_" + pose.name;
@@ -241,9 +338,10 @@ int run(int argc, char** argv) {
           (void)writePng(outDir / (stem + ".png"), sideBySide(crop, *preview));
         }
       }
-      std::printf("%-18s %-9s %7.4f %7.4f %9.1f %9.1f %9.1f %8.0f  %zu\n", bodyName.c_str(),
-                  pose.name.c_str(), iou["front"], iou["left"], jointMean * 1000.0, mean * 1000.0,
-                  p95 * 1000.0, timeMs, result->warnings.size());
+      std::printf("%-18s %-14s %7.4f %7.4f %9.1f %9.1f %9.1f %8.0f %7.0f %6.1f %6.1f  %zu\n",
+                  bodyName.c_str(), pose.name.c_str(), iou["front"], iou["left"], jointMean * 1000.0,
+                  mean * 1000.0, p95 * 1000.0, timeMs, result->timings.silhouettes, worstAbd, worstFlex,
+                  result->warnings.size());
       std::fflush(stdout);
       summary.push_back(j);
     }

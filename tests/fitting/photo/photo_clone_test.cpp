@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 
@@ -94,17 +95,23 @@ TEST(PhotoClone, SkeletonNearTrueJoints) {
     auto it = fitted.find(t.name);
     if (it == fitted.end()) continue;
     const double e = (it->second - t.position).norm();
+    if (e > 0.06) std::printf("%s: %.1f mm\n", t.name.c_str(), 1000.0 * e);
     EXPECT_LT(e, 0.09) << t.name;
     sum += e;
     ++n;
   }
   ASSERT_GE(n, 12);
-  // Measured 45 mm (the target is 25 mm; the generic skeleton's joint depths differ from the
-  // built-in visitor's and are not observable in A-pose silhouettes).
-  EXPECT_LT(sum / n, 0.05) << "mean joint error over " << n << " joints";
+  std::printf("mean joint error %.1f mm over %d joints; shoulder abduction %.1f / %.1f deg\n",
+              1000.0 * sum / n, n, r.features.posture.lShoulderAbductionDeg,
+              r.features.posture.rShoulderAbductionDeg);
+  std::printf("elbow flexion %.1f, outward %.1f / %.1f deg\n", r.features.posture.lElbowFlexionDeg,
+              r.features.posture.lElbowOutwardDeg, r.features.posture.rElbowOutwardDeg);
+  // Measured 44 mm (the target is 25 mm; the generic skeleton's joint depths differ
+  // from the built-in visitor's and are not observable in A-pose silhouettes).
+  EXPECT_LT(sum / n, 0.047) << "mean joint error over " << n << " joints";
   // Posture: the built-in visitor stands in an A-pose of 35 degrees.
-  EXPECT_NEAR(r.features.posture.lShoulderAbductionDeg, 35.0, 10.0);
-  EXPECT_NEAR(r.features.posture.rShoulderAbductionDeg, 35.0, 10.0);
+  EXPECT_NEAR(r.features.posture.lShoulderAbductionDeg, 35.0, 5.0);
+  EXPECT_NEAR(r.features.posture.rShoulderAbductionDeg, 35.0, 5.0);
 }
 
 TEST(PhotoClone, TopologyAndSilhouettes) {
@@ -116,12 +123,14 @@ TEST(PhotoClone, TopologyAndSilhouettes) {
   EXPECT_EQ(mesh->positions.size(), g.skin.positions.size());
   EXPECT_EQ(mesh->triangles, g.skin.triangles);
   const auto views = viewsOf(*booth());
-  // Measured 0.942 front / 0.886 side: BELOW the 0.95 (known gap, see docs/photo/README.md): the
-  // head/neck, feet and hands keep too much of the generic shape. These bounds catch regressions.
-  const std::pair<const char*, double> bounds[] = {{"body_front", 0.93}, {"body_left", 0.87}};
+  // Measured 0.952 front / 0.925 side: BELOW the 0.97 (known gap, see
+  // docs/photo/README.md): the head/neck, feet and hands keep too much of the generic shape. These bounds
+  // catch regressions.
+  const std::pair<const char*, double> bounds[] = {{"body_front", 0.945}, {"body_left", 0.915}};
   for (const auto& [name, bound] : bounds) {
     const PhotoView& v = viewNamed(views, name);
     const double iou = maskIoU(meshSilhouette(*mesh, v.camera), trueMask(*booth(), v.camera));
+    std::printf("%s: IoU %.4f\n", name, iou);
     EXPECT_GE(iou, bound) << name;
   }
   EXPECT_EQ(r.texture.width(), PhotoOptions{}.textureSize);
@@ -180,6 +189,54 @@ TEST(PhotoClone, SwappedViewsAreAnError) {
   auto r = photoClone(body::buildGenericBody(), views, PhotoOptions{});
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message().find("swapped"), std::string::npos) << r.error().message();
+}
+
+// Swaps the photos (and plates) of two views; the cameras stay with the names (a miswired rig).
+std::vector<PhotoView> swapPhotos(const char* a, const char* b) {
+  auto views = viewsOf(*booth());
+  PhotoView* va = nullptr;
+  PhotoView* vb = nullptr;
+  for (PhotoView& v : views) {
+    if (v.name == a) va = &v;
+    if (v.name == b) vb = &v;
+  }
+  std::swap(va->image, vb->image);
+  std::swap(va->plate, vb->plate);
+  return views;
+}
+
+TEST(PhotoClone, LeftRightSwappedIsAnError) {
+  auto r = photoClone(body::buildGenericBody(), swapPhotos("body_left", "body_right"), PhotoOptions{});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message().find("body_left"), std::string::npos) << r.error().message();
+  EXPECT_NE(r.error().message().find("mirrored"), std::string::npos) << r.error().message();
+}
+
+TEST(PhotoClone, FlippedSideViewIsAnError) {
+  // The right camera flips its image horizontally; the left view alone would pass.
+  auto views = viewsOf(*booth());
+  for (PhotoView& v : views) {
+    if (v.name != "body_right") continue;
+    for (ImageRgb8* img : {&v.image, &v.plate}) {
+      const ImageRgb8 copy = *img;
+      for (int y = 0; y < img->height(); ++y)
+        for (int x = 0; x < img->width(); ++x)
+          for (int c = 0; c < 3; ++c)
+            img->at(x, y, c) = copy.at(img->width() - 1 - x, y, c);
+    }
+  }
+  auto r = photoClone(body::buildGenericBody(), views, PhotoOptions{});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message().find("body_right"), std::string::npos) << r.error().message();
+  EXPECT_NE(r.error().message().find("mirrored"), std::string::npos) << r.error().message();
+}
+
+TEST(PhotoClone, FrontBackSwappedIsAnError) {
+  auto r = photoClone(body::buildGenericBody(), swapPhotos("body_front", "body_back"), PhotoOptions{});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message().find("body_front"), std::string::npos) << r.error().message();
+  EXPECT_NE(r.error().message().find("body_back"), std::string::npos) << r.error().message();
+  EXPECT_NE(r.error().message().find("taken from behind"), std::string::npos) << r.error().message();
 }
 
 TEST(PhotoClone, HeadCutOffIsAnError) {

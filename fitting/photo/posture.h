@@ -1,0 +1,29 @@
+#pragma once
+// Posture of photo-cloning: shoulder and hip abduction and elbow flexion of the visitor, found by running
+// the same feature detector on the photo and on the generic body posed with the current estimate (seen
+// through the same cameras) and correcting the estimate from the difference, so detector biases cancel.
+
+#include <vector>
+
+#include "core/camera.h"
+#include "core/result.h"
+#include "fitting/body/generic_body.h"
+#include "fitting/photo/features.h"
+#include "fitting/photo/plane_features.h"
+
+namespace station::photo {
+
+// The posture and the features of the generic body posed with it (front and side view).
+struct PostureEstimate {
+  Posture posture;
+  std::vector<PlaneFeature> genericFront, genericSide;
+};
+
+// Estimates the posture from the photo's front and side plane features (`photoFront`, `photoSide`,
+// detected on planes of cell `step` through `frontCamera` and `sideCamera`).
+Result<PostureEstimate> estimatePosture(const body::GenericBody& generic, const CameraModel& frontCamera,
+                                        const CameraModel& sideCamera,
+                                        const std::vector<PlaneFeature>& photoFront,
+                                        const std::vector<PlaneFeature>& photoSide, double step);
+
+}  // namespace station::photo
