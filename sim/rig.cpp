@@ -118,9 +118,10 @@ Result<Rig> makeRig(const RigOptions& o) {
                                                   "' and no sim.rig.heads): choose a preset or list heads");
   }
   if (o.photos) {
-    const double bodyFov =
-        2.0 * std::atan(0.5 * o.bodyHeightMetres * 1.08 / o.photoDistanceMetres) / kDegToRad;
-    const double y = 0.5 * o.bodyHeightMetres;
+    constexpr double kBelowFloor = 0.10, kAboveHead = 0.05;
+    const double span = o.bodyHeightMetres + kBelowFloor + kAboveHead;
+    const double bodyFov = 2.0 * std::atan(0.5 * span / o.photoDistanceMetres) / kDegToRad;
+    const double y = o.bodyHeightMetres + kAboveHead - 0.5 * span;
     const Eigen::Vector3d aim(0.0, y, 0.0);
     rig.photos.push_back(makePhoto("body_front", o.photoWidth, o.photoHeight, bodyFov,
                                    around(0, o.photoDistanceMetres, y), aim));

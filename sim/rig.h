@@ -44,7 +44,9 @@ struct RigOptions {
   int photoWidth = 1280;                                 // photo resolution, pixels
   int photoHeight = 960;                                 // photo resolution, pixels
   double photoDistanceMetres = 3.0;                      // body cameras' distance from the axis, metres
-  double bodyHeightMetres = 1.75;       // height the body views must frame, metres (visitor + margin)
+  // Tallest visitor the body views frame, metres: each frames the booth axis from 0.1 m below the floor (the
+  // near foot of a wide stance is closer to the camera, so it reaches lower in the picture) to 5 cm above.
+  double bodyHeightMetres = 2.0;
   double faceHeightMetres = 1.6;        // height of the face view centre, metres
   Rgb8 backdrop = Rgb8(236, 238, 240);  // booth wall colour behind the visitor
 };

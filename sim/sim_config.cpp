@@ -152,6 +152,8 @@ ConfigSchema simConfigSchema() {
   s.addInt("sim.rig.photo_width", 1280, 16, 16384, "px", "photo width");
   s.addInt("sim.rig.photo_height", 960, 16, 16384, "px", "photo height");
   s.addDouble("sim.rig.photo_distance", 3.0, 1.0, 20.0, "m", "body cameras' distance from the booth axis");
+  s.addDouble("sim.rig.frame_height", 2.0, 1.0, 3.0, "m",
+              "tallest visitor the body cameras frame (from 0.1 m below the floor to 5 cm above the head)");
   s.add(list("sim.rig.backdrop", ConfigType::kDoubleList, "[236, 238, 240]", "",
              "booth wall colour [r, g, b]"));
 
@@ -245,6 +247,7 @@ Result<SimOptions> simOptionsFromConfig(const Config& c, const std::filesystem::
   r.photoWidth = static_cast<int>(c.getInt("sim.rig.photo_width"));
   r.photoHeight = static_cast<int>(c.getInt("sim.rig.photo_height"));
   r.photoDistanceMetres = c.getDouble("sim.rig.photo_distance");
+  r.bodyHeightMetres = c.getDouble("sim.rig.frame_height");
   STATION_ASSIGN_OR_RETURN(r.backdrop, colour(c, "sim.rig.backdrop"));
 
   o.noisePreset = c.getString("sim.noise.preset");

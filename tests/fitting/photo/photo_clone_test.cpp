@@ -123,10 +123,11 @@ TEST(PhotoClone, TopologyAndSilhouettes) {
   EXPECT_EQ(mesh->positions.size(), g.skin.positions.size());
   EXPECT_EQ(mesh->triangles, g.skin.triangles);
   const auto views = viewsOf(*booth());
-  // Measured 0.952 front / 0.925 side: BELOW the 0.97 (known gap, see
+  // Measured 0.952 front / 0.925 side with the body views framing 1.89 m, 0.944 / 0.924 since they frame
+  // 2.15 m (sim.rig.frame_height 2 m: 12% fewer pixels per metre): BELOW the 0.97 (known gap, see
   // docs/photo/README.md): the head/neck, feet and hands keep too much of the generic shape. These bounds
   // catch regressions.
-  const std::pair<const char*, double> bounds[] = {{"body_front", 0.945}, {"body_left", 0.915}};
+  const std::pair<const char*, double> bounds[] = {{"body_front", 0.94}, {"body_left", 0.915}};
   for (const auto& [name, bound] : bounds) {
     const PhotoView& v = viewNamed(views, name);
     const double iou = maskIoU(meshSilhouette(*mesh, v.camera), trueMask(*booth(), v.camera));
@@ -240,7 +241,8 @@ TEST(PhotoClone, FrontBackSwappedIsAnError) {
 }
 
 TEST(PhotoClone, HeadCutOffIsAnError) {
-  // The camera tilted down: photo and plate content moved up by 120 px (the bottom rows repeat the floor).
+  // The camera tilted down: photo and plate content moved up by 240 px (the bottom rows repeat the floor);
+  // the frame reaches 2.05 m, 0.35 m (about 155 px) above the visitor's head.
   auto views = viewsOf(*booth());
   for (PhotoView& v : views) {
     if (v.name != "body_front") continue;
@@ -249,7 +251,7 @@ TEST(PhotoClone, HeadCutOffIsAnError) {
       for (int y = 0; y < img->height(); ++y)
         for (int x = 0; x < img->width(); ++x)
           for (int c = 0; c < 3; ++c)
-            img->at(x, y, c) = copy.at(x, std::min(img->height() - 1, y + 120), c);
+            img->at(x, y, c) = copy.at(x, std::min(img->height() - 1, y + 240), c);
     }
   }
   auto r = photoClone(body::buildGenericBody(), views, PhotoOptions{});
