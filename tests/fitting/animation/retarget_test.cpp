@@ -310,6 +310,18 @@ TEST(SharedRetargetPose, MakeHumanTPoseGivesHorizontalArms) {
   EXPECT_LT(angleDeg(bone(p0, "l_knee", "l_ankle"), -Eigen::Vector3d::UnitY()), 8.0);
 }
 
+// The CMU salsa clip (Daz names, 120 fps), parsed once; its tests skip without the shared data.
+class SalsaClip : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
+    static const Result<Bvh> parsed = loadBvh(path);
+    ASSERT_TRUE(parsed) << parsed.error().message();
+    bvh = &*parsed;
+  }
+  const Bvh* bvh = nullptr;
+};
+
 // Largest angle (degrees) of any local rotation of the joints below the wrists over a whole clip.
 double largestHandAngle(const Motion& m) {
   const Skeleton& s = hanimSkeleton();
@@ -329,10 +341,7 @@ double largestHandAngle(const Motion& m) {
 // The CMU Daz files never move their fingers (finger channels constant, 0 but for index2 9.5 degrees), and
 // their rest hand has the thumb along the palm. The fingers keep the generic hand's shape; copying the file's
 // rest fingers turns them far off.
-TEST(SharedRetargetPose, FingersThatNeverMoveKeepTheGenericHandShape) {
-  STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
-  const auto bvh = loadBvh(path);
-  ASSERT_TRUE(bvh) << bvh.error().message();
+TEST_F(SalsaClip, FingersThatNeverMoveKeepTheGenericHandShape) {
   RetargetOptions o;
   o.fps = 10;
   const auto kept = retargetBvh(*bvh, o);
@@ -346,10 +355,7 @@ TEST(SharedRetargetPose, FingersThatNeverMoveKeepTheGenericHandShape) {
 
 // Both rest spines stand upright; our curved spine keeps its shape and takes the file's spine motion as
 // changes (the dancer's chest turns by 1-15 degrees), instead of being straightened to the file's bones.
-TEST(SharedRetargetPose, TheSpineKeepsTheGenericCurve) {
-  STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
-  const auto bvh = loadBvh(path);
-  ASSERT_TRUE(bvh) << bvh.error().message();
+TEST_F(SalsaClip, TheSpineKeepsTheGenericCurve) {
   RetargetOptions o;
   o.fps = 10;
   auto meanAngle = [](const Motion& m, const char* joint) {
@@ -472,10 +478,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 // The salsa dancer turns the head up to 75 degrees; most of the turn about the vertical moves from the skull
 // base to vc2, and the head's orientation stays the same in every frame.
-TEST(SharedRetargetPose, HeadTurnsMostlyAtTheAtlantoAxialJoint) {
-  STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
-  const auto bvh = loadBvh(path);
-  ASSERT_TRUE(bvh) << bvh.error().message();
+TEST_F(SalsaClip, HeadTurnsMostlyAtTheAtlantoAxialJoint) {
   RetargetOptions o;
   o.fps = 10;
   o.headTwistToNeck = 0;
@@ -500,10 +503,7 @@ TEST(SharedRetargetPose, HeadTurnsMostlyAtTheAtlantoAxialJoint) {
   EXPECT_LT(after, 0.3 * before);
 }
 
-TEST(SharedRetargetPose, ResamplingKeepsTheDuration) {
-  STATION_REQUIRE_SHARED(path, "motion/cmu/cmu_60_12_salsa_lead_scaled.bvh");
-  const auto bvh = loadBvh(path);
-  ASSERT_TRUE(bvh) << bvh.error().message();
+TEST_F(SalsaClip, ResamplingKeepsTheDuration) {
   RetargetOptions o;
   o.fps = 30;
   const auto r = retargetBvh(*bvh, o);
