@@ -11,9 +11,10 @@ namespace station::refine {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadiusFactor = 2.5;   // radius of the next pass / 90th percentile distance of this one
-constexpr double kMinRadius = 0.015;    // m
-constexpr double kCoarseRadius = 0.04;  // m: above this radius large sets are sampled sparsely
+constexpr double kRadiusFactor = 2.5;    // radius of the next pass / 90th percentile distance of this one
+constexpr double kMinRadius = 0.015;     // m
+constexpr double kCoarseRadius = 0.04;   // m: above this radius large sets are sampled sparsely
+constexpr double kNeckMaxStepDeg = 3.0;  // largest neck (vc4) correction per pass (degrees)
 
 // One corrected joint, the joints whose skin it is fitted with, and its level in the chain: joints of one
 // level lie in disjoint subtrees, so one capture skin serves the whole level.
@@ -22,6 +23,7 @@ struct PostureJoint {
   std::vector<std::string> bodyOf;  // joints whose dominated vertices move rigidly with `joint`
   int level = 0;
   bool extremity = false;  // hand or foot: its (feature-superior) skin is fitted where the scan is reliable
+  double maxStepDeg = 0;   // largest rotation per pass (degrees); 0 = options.postureMaxAngleDeg
 };
 
 // Names of `joint` and every joint below it.
@@ -36,6 +38,10 @@ std::vector<std::string> subtree(const std::string& joint) {
 const std::vector<PostureJoint>& postureJoints() {
   static const std::vector<PostureJoint> list = [] {
     std::vector<PostureJoint> l = {{"vl5", {"vl5", "vl3", "vl1", "vt10", "vt6"}, 0, false}};
+    // Neck and head as one rigid part about the neck base: the trunk fit above swings the head by the
+    // whole spine's lever and the stand-in's head sits off the scan's by centimetres (females) otherwise.
+    // Few degrees per pass: the head's shape differs from the stand-in's too, a larger step chases it.
+    l.push_back({"vc4", {"vc4", "vc2", "skullbase"}, 1, false, kNeckMaxStepDeg});
     for (const std::string side : {"l_", "r_"}) {
       l.push_back({side + "shoulder", {side + "shoulder"}, 1, false});
       l.push_back({side + "hip", {side + "hip"}, 1, false});
@@ -162,7 +168,9 @@ Result<PostureResult> correctPosture(const body::GenericBody& generic, const Sca
       a += Eigen::Matrix3d::Identity() * (a.trace() * 0.02 + 1e-9);
       Vec3 w = a.ldlt().solve(b);
       if (!w.allFinite()) continue;
-      const double angle = std::min(w.norm(), maxAngle);
+      const double stepLimit =
+          joints[j].maxStepDeg > 0 ? std::min(maxAngle, joints[j].maxStepDeg * kPi / 180.0) : maxAngle;
+      const double angle = std::min(w.norm(), stepLimit);
       if (angle < 1e-6) continue;
       w = w.normalized() * angle;
       STATION_TRY(

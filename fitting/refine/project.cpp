@@ -12,6 +12,7 @@ namespace station::refine {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr float kSelfClearance = 0.002f;  // self-occlusion rays start this far from their vertex (m)
 
 Mesh skinMesh(const body::GenericBody& generic, const std::vector<Vec3>& positions) {
   Mesh m;
@@ -116,6 +117,18 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
       hitPoints[v] = hits[v].hit() ? Vec3f(origins[v] + hits[v].t * m.normals[v]) : origins[v];
     std::vector<ClosestPoint> owner(n);
     avatarCaster.closestPoints(hitPoints, std::numeric_limits<float>::infinity(), owner);
+    // Self-occlusion: a ray that crosses the avatar's own skin before reaching its hit (under the chin onto
+    // the chest, between arm and torso) lands on another part of the body.
+    std::vector<Ray> selfRays(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      const float sign = hits[v].t < 0 ? -1.0f : 1.0f;
+      selfRays[v].origin = origins[v];
+      selfRays[v].direction = sign * m.normals[v];
+      selfRays[v].tNear = kSelfClearance;
+      selfRays[v].tFar = hits[v].hit() ? std::max(kSelfClearance, std::abs(hits[v].t)) : kSelfClearance;
+    }
+    std::vector<std::uint8_t> selfHit(n, 0);
+    avatarCaster.occludedBatch(selfRays, selfHit);
     for (std::size_t v = 0; v < n; ++v) {
       const Hit& h = hits[v];
       t[v] = h.t;
@@ -130,6 +143,10 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
       const float conf = scan.confidenceAt(h.triangle, h.u, h.v);
       if (conf < options.minConfidence) {
         gate[v] = kConfidence;
+        continue;
+      }
+      if (selfHit[v] && std::abs(h.t) > kSelfClearance) {
+        gate[v] = kSegment;
         continue;
       }
       const int own = generic.grid[v].segment;
@@ -215,16 +232,24 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
         out.push_back(static_cast<std::uint32_t>(tri));
     return out;
   };
-  constexpr int kFoldPasses = 6;      // diffusion passes with a growing refused set
-  constexpr int kFallbackPasses = 3;  // then photo-shape fall-backs with a growing radius
-  constexpr int kRampRings = 6;       // rings over which a fall-back fades back to the refined shape
-  for (int pass = 0; pass < kFoldPasses + kFallbackPasses; ++pass) {
+  // Folds are resolved in steps, each re-checking them first. Untangle: a few Jacobi steps smooth the
+  // displacement (not the positions, so the skin neither shrinks nor leaves the scan) within a ring
+  // around the folded triangles growing to kMaxUntangleRing; the displacement gradient across the fold
+  // flattens while the skin around keeps following the scan. Folds left after kUntangleSteps fall back to
+  // the photo shape within a few rings, faded back over kRampRings (the last resort that keeps the skin
+  // fold-free).
+  constexpr int kUntangleSteps = 12;
+  constexpr int kMaxUntangleRing = 6;
+  constexpr int kUntangleIterations = 5;  // Jacobi steps (weight 0.5) per untangle step
+  constexpr int kFallbackSteps = 3;       // photo-shape fall-backs, core radius 2, 3, 4 rings
+  constexpr int kRampRings = 6;           // rings over which a fall-back fades back to the refined shape
+  for (int step = 0; step < kUntangleSteps + kFallbackSteps; ++step) {
     STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> folded, foldedTriangles(current));
     if (folded.empty()) break;
-    // Edge-ring distance of every vertex from the folded triangles (up to a limit).
-    const bool fallback = pass >= kFoldPasses;
-    const int core = fallback ? 2 + (pass - kFoldPasses) : 1 + pass / 2;
+    const bool fallback = step >= kUntangleSteps;
+    const int core = fallback ? 2 + (step - kUntangleSteps) : std::min(step + 1, kMaxUntangleRing);
     const int limit = fallback ? core + kRampRings : core;
+    // Edge-ring distance of every vertex from the folded triangles (up to `limit`).
     std::vector<int> ring(n, -1);
     std::vector<std::uint32_t> frontier;
     for (std::uint32_t tri : folded)
@@ -245,18 +270,30 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
           }
       frontier.swap(next);
     }
-    for (std::size_t v = 0; v < n; ++v)
-      if (ring[v] >= 0 && ring[v] <= core && gate[v] == kAccepted) gate[v] = kStep;
-    if (fallback) {
-      // Last resort: the photo shape within `core` rings, fading back to the refined shape over kRampRings.
+    if (!fallback) {
+      std::vector<std::uint32_t> inside;
       for (std::size_t v = 0; v < n; ++v)
-        if (ring[v] >= 0)
-          displacement[v] *= std::clamp(static_cast<double>(ring[v] - core) / kRampRings, 0.0, 1.0);
+        if (ring[v] >= 0 && ring[v] <= core && !nb[v].empty())
+          inside.push_back(static_cast<std::uint32_t>(v));
+      for (int it = 0; it < kUntangleIterations; ++it) {
+        std::vector<Vec3> next = displacement;
+        for (std::uint32_t v : inside) {
+          Vec3 sum = Vec3::Zero();
+          for (std::uint32_t u : nb[v])
+            sum += displacement[u];
+          next[v] = 0.5 * displacement[v] + 0.5 * sum / static_cast<double>(nb[v].size());
+        }
+        displacement.swap(next);
+      }
+      // The fold's own corners no longer sit on their scan hit.
+      for (std::uint32_t v : inside)
+        if (ring[v] <= 1 && gate[v] == kAccepted) gate[v] = kStep;
     } else {
-      std::vector<std::uint8_t> fixed(n, 0);
-      for (std::size_t v = 0; v < n; ++v)
-        fixed[v] = gate[v] == kAccepted ? 1 : 0;
-      diffuse(nb, fixed, options.blendIterations, displacement);
+      for (std::size_t v = 0; v < n; ++v) {
+        if (ring[v] < 0) continue;
+        if (ring[v] <= core && gate[v] == kAccepted) gate[v] = kStep;
+        displacement[v] *= std::clamp(static_cast<double>(ring[v] - core) / kRampRings, 0.0, 1.0);
+      }
     }
     for (std::size_t v = 0; v < n; ++v)
       current[v] = photo[v] + displacement[v];

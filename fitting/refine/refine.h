@@ -50,7 +50,7 @@ struct RefineOptions {
   double extremityMaxDistance = 0.015;     // largest move of a hand or foot vertex onto the scan (m)
   double extremityMaxNormalAngleDeg = 35;  // largest scan/vertex normal angle on hands and feet (degrees)
   // Rounds and smoothing.
-  int projectionRounds = 2;         // project, smooth, project again
+  int projectionRounds = 4;         // project, smooth, project again (4: reaches skin > maxDistance off)
   int smoothingIterations = 3;      // Laplacian smoothing passes of the skin between rounds
   double smoothingWeight = 0.5;     // step of each Laplacian pass towards the neighbour mean, (0, 1]
   int blendIterations = 300;        // Gauss-Seidel passes diffusing displacement into refused vertices

@@ -43,7 +43,7 @@ struct PostureResult {
   double maxChangeDeg = 0;
   int passes = 0;
 };
-// Rotates vl5 (spine), l/r_shoulder, l/r_elbow, l/r_hip and l/r_knee about their capture centres so the
+// Rotates vl5 (spine), vc4 (neck + head, a few degrees per pass), l/r_shoulder, l/r_elbow, l/r_hip and l/r_knee about their capture centres so the
 // vertices their bone moves (weight >= 0.7) fit the scan (point-to-plane, damped against twist).
 Result<PostureResult> correctPosture(const body::GenericBody& generic, const ScanIndex& scan,
                                      const RefineOptions& options, avatar::FittedBody& fitted);

@@ -353,6 +353,28 @@ TEST(Refine, NoFlippedTriangleAgainstTheGenericBody) {
   EXPECT_GT(report->scanShare, 0.5);
 }
 
+TEST(Refine, PostureCorrectionBringsTheHeadBack) {
+  // The head and neck tipped 6 degrees forward about the neck base (vc4): posture correction fits the
+  // neck as one rigid part, a few degrees per pass, and takes most of the tilt out.
+  auto scan = buildScanIndex(genericScan(0.0), {});
+  ASSERT_TRUE(scan) << scan.error().toString();
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  const int vc4 = *hanim::jointIndex("vc4");
+  const double tilt = 6.0 * 3.14159265358979323846 / 180.0;
+  ASSERT_TRUE(rotateJointWorld(fitted, vc4, Eigen::AngleAxisd(tilt, Vec3::UnitX()).toRotationMatrix()));
+  const Eigen::Quaterniond tilted = fitted.pose.rotations[vc4];
+  const double before = tilted.angularDistance(Eigen::Quaterniond::Identity());
+  ASSERT_NEAR(before, tilt, 1e-6);
+  auto result = correctPosture(generic(), *scan, RefineOptions{}, fitted);
+  ASSERT_TRUE(result) << result.error().toString();
+  const double after = fitted.pose.rotations[vc4].angularDistance(Eigen::Quaterniond::Identity());
+  EXPECT_LT(after, 0.35 * tilt) << "vc4 still " << after * 180 / 3.14159265358979323846 << " degrees off";
+  bool reported = false;
+  for (const PostureResult::Change& c : result->changes)
+    if (c.joint == "vc4") reported = c.correspondences >= 30;
+  EXPECT_TRUE(reported);
+}
+
 TEST(Refine, ExtremityOptionsAreChecked) {
   RefineOptions o;
   o.extremityMinConfidence = 1.5;
