@@ -20,6 +20,19 @@
 namespace station::photo {
 namespace {
 
+// Triangles of the skin whose normal turned by more than 90 degrees between two shapes.
+std::size_t turnedTriangles(const body::GenericBody& generic, const std::vector<Vec3>& before,
+                            const std::vector<Vec3>& after) {
+  Mesh a, b;
+  a.positions = before;
+  b.positions = after;
+  a.triangles = b.triangles = generic.skin.triangles;
+  std::size_t turned = 0;
+  for (std::size_t t = 0; t < a.triangles.size(); ++t)
+    if (triangleNormal(a, t).dot(triangleNormal(b, t)) < 0) ++turned;
+  return turned;
+}
+
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
@@ -79,7 +92,7 @@ Mesh skinMesh(const body::GenericBody& generic, std::vector<Vec3> positions) {
   return m;
 }
 
-const int kTrunk[] = {1, 14, 15, 16, 17, 18, 19, 20, 21, 22};
+const int kTrunk[] = {1, 14, 15, 16, 17, 18, 19, 20, 21};
 // Legs and feet: nothing else sticks out beside them, so a farther edge is still theirs.
 const int kLegs[] = {2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13};
 // Arms are fitted in the front view only: in the side views they lie over the torso.
@@ -249,6 +262,15 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
   FitView leftTrunk = left, rightTrunk = right;
   leftTrunk.occlusionFactor = rightTrunk.occlusionFactor = std::min(options.occlusionFactor, 1.5);
   fitContours(generic, kTrunk, front, leftTrunk, rightTrunk, options, capture);
+  // The head alone, kept only where its contour fit turns no triangle over (hair and ears make its
+  // silhouette edges cross the contours: the fit then stripes the face).
+  const std::vector<Vec3> beforeHead = capture;
+  fitContours(generic, kHead, front, leftTrunk, rightTrunk, options, capture);
+  if (const std::size_t turned = turnedTriangles(generic, beforeHead, capture); turned > 0) {
+    capture = beforeHead;
+    result.warnings.push_back("body views: fitting the head to them turned " + std::to_string(turned) +
+                              " triangles over; the head keeps its rough-fit shape");
+  }
   PhotoOptions legOptions = options;
   legOptions.occlusionFactor = std::max(options.occlusionFactor, 2.2);
   fitContours(generic, kLegs, front, left, right, legOptions, capture);
@@ -263,7 +285,15 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
     PhotoOptions faceOptions = options;
     faceOptions.occlusionFactor =
         std::min(options.occlusionFactor, 1.45);  // hair, ears and shoulders are near
+    const std::vector<Vec3> beforeFace = capture;
     fitContours(generic, kHead, ff, fs, fs, faceOptions, capture);
+    // The face views see the head from 1.2 m; where their contour fit turns triangles over (hair, ears and
+    // the jaw crossing contours), the head keeps the body views' shape.
+    if (const std::size_t turned = turnedTriangles(generic, beforeFace, capture); turned > 0) {
+      capture = beforeFace;
+      result.warnings.push_back("face views: fitting the head to them turned " + std::to_string(turned) +
+                                " triangles over; the head keeps the shape fitted to the body views");
+    }
     const CameraModel& fsCam = byName["face_side"]->camera;
     const PlaneMask profile = resampleMask(sil["face_side"].mask, fsCam, 2, 0.0, -0.25, 0.3, 1.2, 2.1, 0.001);
     const PlaneFeature* neck = findFeature(pF, "neck_l");

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "fitting/hanim/hanim.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -112,6 +114,29 @@ TEST(PhotoClone, SkeletonNearTrueJoints) {
   // Posture: the built-in visitor stands in an A-pose of 35 degrees.
   EXPECT_NEAR(r.features.posture.lShoulderAbductionDeg, 35.0, 5.0);
   EXPECT_NEAR(r.features.posture.rShoulderAbductionDeg, 35.0, 5.0);
+}
+
+// The head's contour fits (body views, then face views) turned hundreds of head triangles over: the demo's
+// striped face. A fit that turns any is refused with a warning naming the views, and the head keeps the
+// shape before it (measured here: 0 of 5112 turned; 278 with only the face fit refused, ~900 with neither).
+TEST(PhotoClone, FaceFitNeverTurnsTheHeadInsideOut) {
+  const PhotoCloneResult& r = cloned();
+  const body::GenericBody& g = body::buildGenericBody();
+  Mesh rest = g.skin;
+  rest.positions = r.body.restPositions;
+  const int skull = *hanim::segmentIndex("skull");
+  std::size_t turned = 0, skullTriangles = 0;
+  for (std::size_t t = 0; t < g.skin.triangles.size(); ++t) {
+    if (g.triangleSegment[t] != skull) continue;
+    ++skullTriangles;
+    if (triangleNormal(rest, t).dot(triangleNormal(g.skin, t)) < 0) ++turned;
+  }
+  std::printf("skull: %zu of %zu triangles turned over\n", turned, skullTriangles);
+  EXPECT_LT(turned, skullTriangles / 50);
+  bool warned = false;
+  for (const std::string& w : r.warnings)
+    warned = warned || w.find("head") != std::string::npos;
+  EXPECT_TRUE(warned) << "this booth's head fits turn triangles over; the refusal must be reported";
 }
 
 TEST(PhotoClone, TopologyAndSilhouettes) {
