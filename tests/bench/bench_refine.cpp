@@ -34,6 +34,7 @@
 #include "fitting/refine/refine.h"
 #include "fitting/refine/stages.h"
 #include "sim/booth.h"
+#include "tests/support/subdivide.h"
 #include "tests/support/test_data.h"
 
 namespace fs = std::filesystem;
@@ -133,32 +134,6 @@ Result<Scan> makeScan(const sim::SimBooth& booth, std::uint64_t seed) {
   }
   scan.mesh.normals = computeVertexNormals(scan.mesh);
   return scan;
-}
-
-// 1 -> 4 midpoint subdivision (for the 500k-triangle timing scan).
-void subdivide(Mesh& m, std::vector<float>& confidence) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
-  auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
-    const auto key = std::minmax(a, b);
-    auto it = mid.find(key);
-    if (it != mid.end()) return it->second;
-    const std::uint32_t id = static_cast<std::uint32_t>(m.positions.size());
-    m.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
-    confidence.push_back(0.5f * (confidence[a] + confidence[b]));
-    mid.emplace(key, id);
-    return id;
-  };
-  std::vector<Tri> out;
-  out.reserve(m.triangles.size() * 4);
-  for (const Tri& t : m.triangles) {
-    const std::uint32_t ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
-    out.emplace_back(t[0], ab, ca);
-    out.emplace_back(ab, t[1], bc);
-    out.emplace_back(ca, bc, t[2]);
-    out.emplace_back(ab, bc, ca);
-  }
-  m.triangles = std::move(out);
-  m.normals.clear();
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -798,7 +773,7 @@ int main(int argc, char** argv) {
   if (args.timing && timingScan) {
     Scan big = *timingScan;
     while (4 * big.mesh.triangles.size() <= 500000)
-      subdivide(big.mesh, big.confidence);
+      station::testing::midpointSubdivide(big.mesh, big.confidence);
     // Then evenly spaced triangles split at their centroid (1 -> 3, same surface) up to exactly 500k.
     const std::size_t original = big.mesh.triangles.size(), splits = (500000 - original) / 2;
     for (std::size_t k = 0; k < splits; ++k) {

@@ -25,6 +25,7 @@
 #include "fitting/refine/refine.h"
 #include "fitting/refine/stages.h"
 #include "sim/booth.h"
+#include "tests/support/subdivide.h"
 #include "tests/support/test_data.h"
 
 namespace station {
@@ -45,30 +46,6 @@ struct RefineBench {
   std::vector<float> confidence;
   avatar::FittedBody start;
 };
-
-void midpointSubdivide(Mesh& m, std::vector<float>& confidence) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
-  auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
-    const auto key = std::minmax(a, b);
-    const auto it = mid.find(key);
-    if (it != mid.end()) return it->second;
-    const auto id = static_cast<std::uint32_t>(m.positions.size());
-    m.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
-    confidence.push_back(0.5f * (confidence[a] + confidence[b]));
-    mid.emplace(key, id);
-    return id;
-  };
-  std::vector<Tri> out;
-  out.reserve(4 * m.triangles.size());
-  for (const Tri& t : m.triangles) {
-    const std::uint32_t ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
-    out.emplace_back(t[0], ab, ca);
-    out.emplace_back(ab, t[1], bc);
-    out.emplace_back(ca, bc, t[2]);
-    out.emplace_back(ab, bc, ca);
-  }
-  m.triangles = std::move(out);
-}
 
 // Splits evenly spaced triangles at their centroid (1 -> 3, same surface) until there are `target`.
 void centroidSplitTo(Mesh& m, std::vector<float>& confidence, std::size_t target) {
@@ -130,7 +107,7 @@ Result<std::unique_ptr<RefineBench>> makeBench() {
         0.2f + 0.8f * std::clamp((vertexCos[v] - cosFull) / (cosStart - cosFull), 0.0f, 1.0f));
   }
   while (4 * bench->scan.triangles.size() <= kScanTriangles)
-    midpointSubdivide(bench->scan, bench->confidence);
+    testing::midpointSubdivide(bench->scan, bench->confidence);
   centroidSplitTo(bench->scan, bench->confidence, kScanTriangles);
   bench->scan.normals = computeVertexNormals(bench->scan);
   // Start: generic body at the stature, posed from the truth joint directions.
