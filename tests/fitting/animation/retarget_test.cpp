@@ -483,7 +483,8 @@ TEST_F(SalsaClip, HeadTurnsMostlyAtTheAtlantoAxialJoint) {
   o.fps = 10;
   o.headTwistToNeck = 0;
   const auto r0 = retargetBvh(*bvh, o);
-  const auto r = retargetBvh(*bvh, RetargetOptions{.fps = 10});
+  o.headTwistToNeck = RetargetOptions{}.headTwistToNeck;  // the default
+  const auto r = retargetBvh(*bvh, o);
   ASSERT_TRUE(r0 && r);
   const Skeleton& s = hanimSkeleton();
   const std::size_t head = *s.find("skullbase");
