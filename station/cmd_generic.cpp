@@ -16,6 +16,7 @@
 #include "station/commands.h"
 #include "station/exit_codes.h"
 #include "station/motion_source.h"
+#include "station/previews.h"
 #include "station/viewer.h"
 
 namespace station {
@@ -110,15 +111,7 @@ int runGeneric(const GenericOptions& options, std::ostream& out, std::ostream& e
     }
     const std::pair<const char*, double> views[] = {{"front", 0.0}, {"side", 90.0}, {"back", 180.0}};
     for (const auto& [name, angle] : views) {
-      PreviewOptions preview;
-      preview.viewAnglesDeg = {angle};
-      preview.tileWidth = 500;
-      preview.tileHeight = 900;
-      preview.fovDeg = 18.0;
-      // Key light turns with the camera so the back view is lit like the front one.
-      preview.render.lightDirection =
-          Eigen::AngleAxisd(angle * M_PI / 180.0, Eigen::Vector3d::UnitY()) * Eigen::Vector3d(0.3, 0.6, 0.75);
-      auto image = renderPreview(generic.skin, *caster, preview);
+      auto image = renderPreview(generic.skin, *caster, turntableView(angle, 500, 900, 18.0));
       if (!image) {
         err << "station generic: " << image.error().toString() << "\n";
         return exitCodeFor(image.error());

@@ -8,19 +8,23 @@
 
 namespace station {
 
+PreviewOptions turntableView(double angleDeg, int tileWidth, int tileHeight, double fovDeg) {
+  PreviewOptions preview;
+  preview.viewAnglesDeg = {angleDeg};
+  preview.tileWidth = tileWidth;
+  preview.tileHeight = tileHeight;
+  preview.fovDeg = fovDeg;
+  preview.render.lightDirection =
+      Eigen::AngleAxisd(angleDeg * M_PI / 180.0, Eigen::Vector3d::UnitY()) * Eigen::Vector3d(0.3, 0.6, 0.75);
+  return preview;
+}
+
 Result<ImageRgb8> turntableStrip(const Mesh& mesh, int tileWidth, int tileHeight, const ImageRgb8* texture) {
   STATION_ASSIGN_OR_RETURN(const RayCaster caster, RayCaster::build(mesh));
   std::vector<ImageRgb8> tiles;
   for (double angle : {0.0, 90.0, 180.0}) {
-    PreviewOptions preview;
-    preview.viewAnglesDeg = {angle};
-    preview.tileWidth = tileWidth;
-    preview.tileHeight = tileHeight;
-    preview.fovDeg = 20.0;
+    PreviewOptions preview = turntableView(angle, tileWidth, tileHeight, 20.0);
     preview.render.texture = mesh.hasUvs() ? texture : nullptr;
-    // The key light turns with the camera so the back view is lit like the front one.
-    preview.render.lightDirection =
-        Eigen::AngleAxisd(angle * M_PI / 180.0, Eigen::Vector3d::UnitY()) * Eigen::Vector3d(0.3, 0.6, 0.75);
     STATION_ASSIGN_OR_RETURN(ImageRgb8 tile, renderPreview(mesh, caster, preview));
     tiles.push_back(std::move(tile));
   }

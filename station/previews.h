@@ -9,10 +9,14 @@
 #include "core/camera.h"
 #include "core/image.h"
 #include "core/mesh.h"
+#include "core/render/render.h"
 #include "core/result.h"
 
 namespace station {
 
+// One view of a turntable: the camera at `angleDeg` about the vertical, its key light turning with it so the
+// back view is lit like the front one.
+PreviewOptions turntableView(double angleDeg, int tileWidth, int tileHeight, double fovDeg);
 // Front, side and back views of a mesh (textured when `texture` is given and the mesh has UVs).
 Result<ImageRgb8> turntableStrip(const Mesh& mesh, int tileWidth, int tileHeight,
                                  const ImageRgb8* texture = nullptr);
