@@ -31,6 +31,17 @@ Vec3 triangleNormal(const Mesh& mesh, std::size_t triangle) {
   return len > 0.0 ? Vec3(n / len) : Vec3::Zero();
 }
 
+std::vector<std::uint8_t> turnedTriangles(std::span<const Tri> triangles, std::span<const Vec3> before,
+                                          std::span<const Vec3> after) {
+  std::vector<std::uint8_t> turned(triangles.size(), 0);
+  auto cross = [](std::span<const Vec3> p, const Tri& t) {
+    return (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
+  };
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+    turned[i] = cross(before, triangles[i]).dot(cross(after, triangles[i])) < 0;
+  return turned;
+}
+
 std::vector<Vec3f> computeVertexNormals(const Mesh& mesh) {
   std::vector<Vec3> sum(mesh.positions.size(), Vec3::Zero());
   for (const Tri& t : mesh.triangles) {

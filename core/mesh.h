@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,10 @@ double surfaceArea(const Mesh& mesh);
 std::vector<Vec3f> computeVertexNormals(const Mesh& mesh);
 // Unit normal of one triangle (zero for a degenerate triangle).
 Vec3 triangleNormal(const Mesh& mesh, std::size_t triangle);
+// Per triangle, 1 where its normal with positions `after` points more than 90 degrees away from its normal
+// with positions `before` (the same vertex indices): a fold or a turned-over triangle. Degenerate: 0.
+std::vector<std::uint8_t> turnedTriangles(std::span<const Tri> triangles, std::span<const Vec3> before,
+                                          std::span<const Vec3> after);
 
 // Connected components over shared vertices: component id per vertex, and the count.
 struct Components {

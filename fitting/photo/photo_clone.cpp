@@ -2,6 +2,7 @@
 // fit -> face refinement -> texture.
 #include "fitting/photo/photo_clone.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -23,14 +24,8 @@ namespace {
 // Triangles of the skin whose normal turned by more than 90 degrees between two shapes.
 std::size_t turnedTriangles(const body::GenericBody& generic, const std::vector<Vec3>& before,
                             const std::vector<Vec3>& after) {
-  Mesh a, b;
-  a.positions = before;
-  b.positions = after;
-  a.triangles = b.triangles = generic.skin.triangles;
-  std::size_t turned = 0;
-  for (std::size_t t = 0; t < a.triangles.size(); ++t)
-    if (triangleNormal(a, t).dot(triangleNormal(b, t)) < 0) ++turned;
-  return turned;
+  const std::vector<std::uint8_t> turned = station::turnedTriangles(generic.skin.triangles, before, after);
+  return static_cast<std::size_t>(std::count(turned.begin(), turned.end(), 1));
 }
 
 using Clock = std::chrono::steady_clock;

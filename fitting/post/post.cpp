@@ -1,6 +1,7 @@
 // postProcess: seams, contours, shoulder and joint correction in order, with a report.
 #include "fitting/post/post.h"
 
+#include <algorithm>
 #include <chrono>
 #include <nlohmann/json.hpp>
 
@@ -68,15 +69,10 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
     STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> before, avatar::capturePositions(generic, fitted));
     const auto nb = refine::vertexNeighbours(before.size(), generic.skin.triangles);
     auto folds = [&](const std::vector<Vec3>& cap, std::vector<std::uint8_t>& folded) -> Result<std::size_t> {
-      STATION_ASSIGN_OR_RETURN(std::vector<Vec3> restNow, avatar::restFromCapture(generic, fitted, cap));
-      Mesh m;
-      m.positions = std::move(restNow);
-      m.triangles = generic.skin.triangles;
-      folded.assign(m.triangles.size(), 0);
-      std::size_t count = 0;
-      for (std::size_t t = 0; t < m.triangles.size(); ++t)
-        if (triangleNormal(m, t).dot(triangleNormal(generic.skin, t)) < 0) folded[t] = 1, ++count;
-      return count;
+      STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> restNow,
+                               avatar::restFromCapture(generic, fitted, cap));
+      folded = turnedTriangles(generic.skin.triangles, generic.skin.positions, restNow);
+      return static_cast<std::size_t>(std::count(folded.begin(), folded.end(), 1));
     };
     std::vector<std::uint8_t> foldedBefore, foldedNow;
     STATION_ASSIGN_OR_RETURN(const std::size_t initial, folds(before, foldedBefore));

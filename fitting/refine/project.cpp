@@ -217,30 +217,21 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
   // shape (after inverse skinning) turned against the photo clone's rest shape, refuses its corners' hits and
   // those of their neighbours; their displacement is diffused from the remaining accepted vertices. Each
   // pass grows the refused set; folds left after the last pass go back to the photo shape around them.
-  const Mesh photoMesh = skinMesh(generic, photo);
   // The rest shape is compared with the photo clone's own rest shape, and with the generic body's only where
   // the photo clone did not already turn the triangle over: such a triangle is not a fold of this projection
   // (reverting around it would keep it turned), and the scan may well straighten it.
-  STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> photoRestPositions,
+  const std::vector<Tri>& tris = generic.skin.triangles;
+  STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> photoRest,
                            avatar::restFromCapture(generic, fitted, photo));
-  Mesh photoRest;
-  photoRest.positions = photoRestPositions;
-  photoRest.triangles = generic.skin.triangles;
-  std::vector<char> photoTurned(photoRest.triangles.size(), 0);  // already turned over by photo-cloning
-  for (std::size_t tri = 0; tri < photoTurned.size(); ++tri)
-    photoTurned[tri] = triangleNormal(photoRest, tri).dot(triangleNormal(generic.skin, tri)) < 0;
+  const std::vector<std::uint8_t> photoTurned = turnedTriangles(tris, generic.skin.positions, photoRest);
   auto foldedTriangles = [&](const std::vector<Vec3>& pos) -> Result<std::vector<std::uint32_t>> {
     STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, pos));
-    Mesh capture, restMesh;
-    capture.positions = pos;
-    capture.triangles = generic.skin.triangles;
-    restMesh.positions = rest;
-    restMesh.triangles = generic.skin.triangles;
+    const std::vector<std::uint8_t> inCapture = turnedTriangles(tris, photo, pos);
+    const std::vector<std::uint8_t> fromPhotoRest = turnedTriangles(tris, photoRest, rest);
+    const std::vector<std::uint8_t> fromGeneric = turnedTriangles(tris, generic.skin.positions, rest);
     std::vector<std::uint32_t> out;
-    for (std::size_t tri = 0; tri < capture.triangles.size(); ++tri)
-      if (triangleNormal(capture, tri).dot(triangleNormal(photoMesh, tri)) < 0 ||
-          triangleNormal(restMesh, tri).dot(triangleNormal(photoRest, tri)) < 0 ||
-          (!photoTurned[tri] && triangleNormal(restMesh, tri).dot(triangleNormal(generic.skin, tri)) < 0))
+    for (std::size_t tri = 0; tri < tris.size(); ++tri)
+      if (inCapture[tri] || fromPhotoRest[tri] || (!photoTurned[tri] && fromGeneric[tri]))
         out.push_back(static_cast<std::uint32_t>(tri));
     return out;
   };
