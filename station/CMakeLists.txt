@@ -5,7 +5,7 @@ configure_file(embedded_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_confi
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/demo.yaml)
 
 station_library(NAME cli
-  SOURCES app.cpp exit_codes.cpp cmd_info.cpp cmd_generic.cpp cmd_sim_preview.cpp cmd_run.cpp cmd_sessions.cpp
+  SOURCES app.cpp exit_codes.cpp cmd_info.cpp cmd_render.cpp cmd_generic.cpp cmd_sim_preview.cpp cmd_run.cpp cmd_sessions.cpp
           cmd_devices.cpp cmd_validate.cpp station_config.cpp stage_config.cpp devices.cpp progress.cpp
           pipeline.cpp stage_capture.cpp stage_fuse.cpp stage_fit.cpp stage_export.cpp scoring.cpp previews.cpp
           report.cpp viewer.cpp motion_source.cpp session_command.cpp

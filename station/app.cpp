@@ -29,6 +29,7 @@ int runStation(const std::vector<std::string>& args, std::ostream& out, std::ost
     };
   });
   addInfoCommand(app, action);
+  addRenderCommand(app, action);
   addGenericCommand(app, action);
   addSimPreviewCommand(app, action);
   addRunCommands(app, action);

@@ -13,6 +13,7 @@ using CommandAction = std::function<int(std::ostream& out, std::ostream& err)>;
 
 // Each adds one subcommand to app and stores the action to run when that subcommand is chosen.
 void addInfoCommand(CLI::App& app, CommandAction& action);
+void addRenderCommand(CLI::App& app, CommandAction& action);
 void addGenericCommand(CLI::App& app, CommandAction& action);
 void addSimPreviewCommand(CLI::App& app, CommandAction& action);
 void addRunCommands(CLI::App& app, CommandAction& action);  // run, resume, fit

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "core/fs.h"
+#include "core/image.h"
 #include "fitting/animation/skeleton.h"
 #include "station/app.h"
 #include "station/exit_codes.h"
@@ -58,6 +59,37 @@ TEST(StationCli, InfoOnASmallMesh) {
   CliRun missing = run({"info", (dir / "nope.ply").string()});
   EXPECT_EQ(missing.code, kExitNotFound);
   EXPECT_NE(missing.err.find("nope.ply"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StationCli, RenderMeshFilesAndAHeightBand) {
+  const auto dir = testing::makeTempDir("cli_render");
+  // Two boxes in millimetres: 0..1800 tall, and a small one floating at 1500..1700.
+  std::string obj;
+  for (int i = 0; i < 8; ++i) {
+    obj += "v " + std::to_string((i & 1) * 300) + " " + std::to_string(((i >> 1) & 1) * 1800) + " " +
+           std::to_string(((i >> 2) & 1) * 200) + "\n";
+  }
+  obj += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  ASSERT_TRUE(writeFileAtomic(dir / "box.obj", obj));
+  CliRun r = run({"render", (dir / "box.obj").string(), (dir / "box.obj").string(), "--out",
+                  (dir / "box.png").string(), "--tile-width", "40", "--tile-height", "60"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  auto png = readImage8(dir / "box.png");
+  ASSERT_TRUE(png) << png.error().toString();
+  EXPECT_EQ(png->width(), 2 * 3 * 40);  // two files, front / side / back each
+  EXPECT_EQ(png->height(), 60);
+  // The box fills the middle of the front tile: its pixel differs from the corner's background.
+  const int dx =
+      std::abs(png->at(20, 30, 0) - png->at(0, 0, 0)) + std::abs(png->at(20, 30, 1) - png->at(0, 0, 1));
+  EXPECT_GT(dx, 20) << "the front view shows nothing at its centre";
+  // A band with no triangle in it is a usage error that says where the mesh is.
+  CliRun empty = run(
+      {"render", (dir / "box.obj").string(), "--out", (dir / "e.png").string(), "--y-range", "2.5", "3.0"});
+  EXPECT_EQ(empty.code, kExitUsage);
+  EXPECT_NE(empty.err.find("no triangle between heights"), std::string::npos) << empty.err;
+  CliRun missing = run({"render", (dir / "nope.ply").string(), "--out", (dir / "n.png").string()});
+  EXPECT_EQ(missing.code, kExitNotFound);
   std::filesystem::remove_all(dir);
 }
 
