@@ -348,6 +348,7 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
         std::vector<double> sp(K, kNaN), sm(K, kNaN);
         std::vector<Vec3> wdir(K, Vec3::Zero());
         for (int k = 0; k < K; ++k) {
+          if (centre[k].y() > view->maxContourHeight) continue;
           const Vec3 a = (centre[std::min(K - 1, k + 1)] - centre[std::max(0, k - 1)]);
           if (a.norm() < 1e-6) continue;
           const Vec3 d = (centre[k] - cam.centreWorld()).normalized();

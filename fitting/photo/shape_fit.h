@@ -3,6 +3,7 @@
 // matched features (photo vs the posed generic body seen by the same cameras), and the fine fit of every
 // contour to the silhouette edges in the front and side views.
 
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -18,6 +19,9 @@ struct FitView {
   const CameraModel* camera = nullptr;
   const ImageGray8* mask = nullptr;
   double occlusionFactor = 0.0;  // > 0: overrides PhotoOptions::occlusionFactor for this view
+  // Contours whose centre lies above this height (world y, m) are not fitted to this view: e.g. the torso
+  // above the armpits in the front view, where the silhouette's edge is the arm's, not the torso's.
+  double maxContourHeight = std::numeric_limits<double>::infinity();
 };
 
 // The pose of the generic skeleton for a posture (shoulders, elbows, hips), root translation zero.
