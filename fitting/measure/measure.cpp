@@ -48,6 +48,25 @@ Result<double> extremeHorizontalGirth(const Mesh& mesh, double x, double z, doub
   return best;
 }
 
+// The horizontal section's piece around (x, y, z) and its girth and front-most z; NaN girth when none.
+struct TorsoLevel {
+  double girth = std::numeric_limits<double>::quiet_NaN();
+  double front = -std::numeric_limits<double>::infinity();
+};
+TorsoLevel torsoLevel(const Mesh& mesh, double x, double y, double z) {
+  const detail::Section s = detail::cut(mesh, Vec3(x, y, z), Vec3::UnitY());
+  const int piece = detail::pieceAround(s, 0.3);
+  TorsoLevel out;
+  if (piece < 0) return out;
+  out.girth = detail::hullPerimeter(s, piece);
+  for (std::size_t i = 0; i < s.a.size(); ++i) {
+    if (s.piece[i] != piece) continue;
+    for (const Eigen::Vector2d& q : {s.a[i], s.b[i]})
+      out.front = std::max(out.front, (s.origin + q.x() * s.e1 + q.y() * s.e2).z());
+  }
+  return out;
+}
+
 }  // namespace
 
 Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& normal, double maxRadius) {
@@ -116,15 +135,29 @@ Result<std::vector<Measurement>> measureMesh(const Mesh& mesh, const Landmarks& 
                            crotchHeight(mesh, midHip.x(), midHip.z(), floor + 0.3 * (midHip.y() - floor)));
   add("inseam", "inside leg length", crotch - floor);
   {
-    const Vec3 p = skull + 0.4 * (midSh - skull);
-    STATION_ASSIGN_OR_RETURN(const double g, girthOrError(mesh, p, skull - midSh, "neck girth"));
-    add("neck_girth", "neck girth", g);
+    // The smallest girth perpendicular to the neck axis between 20 % and 60 % of the way from the skull base
+    // to the shoulders (a tape slid down the neck): where the smallest is does not hang on the landmarks.
+    double best = std::numeric_limits<double>::infinity();
+    for (double s = 0.2; s <= 0.6 + 1e-9; s += 0.05) {
+      auto g = convexGirth(mesh, skull + s * (midSh - skull), skull - midSh, 0.12);
+      if (g) best = std::min(best, *g);
+    }
+    if (!std::isfinite(best))
+      return Error(ErrorCode::kFailedPrecondition, "measure: neck girth: no section of the neck");
+    add("neck_girth", "neck girth", best);
   }
   const double zTorso = 0.5 * (midSh.z() + midHip.z());
   {
-    const Vec3 p(midSh.x(), midSh.y() - 0.3 * torso, zTorso);
-    STATION_ASSIGN_OR_RETURN(const double g, girthOrError(mesh, p, Vec3::UnitY(), "chest girth"));
-    add("chest_girth", "chest girth / bust girth", g);
+    // At the level of the chest's (bust's) greatest forward prominence between 10 % and 45 % of the way
+    // from the shoulder joints down to the hip joints: a surface landmark, like the bust points.
+    TorsoLevel bust;
+    for (double s = 0.10; s <= 0.45 + 1e-9; s += 0.02) {
+      const TorsoLevel l = torsoLevel(mesh, midSh.x(), midSh.y() - s * torso, zTorso);
+      if (std::isfinite(l.girth) && l.front > bust.front) bust = l;
+    }
+    if (!std::isfinite(bust.girth))
+      return Error(ErrorCode::kFailedPrecondition, "measure: chest girth: no section of the torso");
+    add("chest_girth", "chest girth / bust girth", bust.girth);
   }
   {
     STATION_ASSIGN_OR_RETURN(const double g,

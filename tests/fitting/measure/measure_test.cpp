@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "fitting/hanim/hanim.h"
 #include "fitting/measure/measure.h"
@@ -112,6 +113,34 @@ TEST(Measure, GenericBodyMeasurementsArePlausible) {
   auto missing = measureMesh(*mesh, landmarks);
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message().find("l_knee"), std::string::npos);
+}
+
+// Where a skeleton puts its joints differs between tool chains (our H-Anim centres, MakeHuman's, a lab's):
+// the girths and breadths placed by surface landmarks must hardly move when the joints move by centimetres.
+TEST(Measure, SurfaceLevelledMeasurementsDoNotHangOnTheJoints) {
+  const body::GenericBody& generic = body::buildGenericBody();
+  const avatar::FittedBody fitted = avatar::genericFitted(generic);
+  auto mesh = avatar::captureMesh(generic, fitted);
+  auto centres = avatar::captureJointCentres(fitted);
+  ASSERT_TRUE(mesh && centres);
+  Landmarks landmarks;
+  for (std::size_t j = 0; j < centres->size(); ++j)
+    landmarks[std::string(hanim::joints()[j].name)] = (*centres)[j];
+  Landmarks moved = landmarks;
+  moved["l_shoulder"] += Vec3(-0.01, 0.02, 0.01);  // up, inward and forward
+  moved["r_shoulder"] += Vec3(0.01, 0.02, 0.01);
+  moved["skullbase"] += Vec3(0.0, 0.015, -0.01);
+  auto a = measureMesh(*mesh, landmarks);
+  auto b = measureMesh(*mesh, moved);
+  ASSERT_TRUE(a && b);
+  std::map<std::string, double> va, vb;
+  for (const Measurement& m : *a)
+    va[m.key] = m.value;
+  for (const Measurement& m : *b)
+    vb[m.key] = m.value;
+  for (const char* key : {"chest_girth", "neck_girth"})
+    EXPECT_LT(std::abs(va[key] - vb[key]), 0.004)
+        << key << ": " << va[key] << " m with the joints, " << vb[key] << " m with the joints moved";
 }
 
 }  // namespace
