@@ -119,15 +119,27 @@ json drawFeatures(const SessionLayout& layout) {
   return out;
 }
 
-std::string measurementTable(const json& measurements) {
+// The measurements; with a simulated truth ({key: {truth_m, error_mm}}), the truth's value and the error too.
+std::string measurementTable(const json& measurements, const json& truth) {
   if (!measurements.is_array() || measurements.empty()) return "<p>No measurements.</p>";
-  std::string t = "<table><tr><th>measurement</th><th>ISO 8559-1</th><th>value</th></tr>";
+  const bool withTruth = truth.is_object() && !truth.contains("error") && !truth.empty();
+  std::string t = "<table><tr><th>measurement</th><th>ISO 8559-1</th><th>value</th>" +
+                  std::string(withTruth ? "<th>truth</th><th>avatar − truth</th>" : "") + "</tr>";
   for (const json& m : measurements) {
     const std::string unit = m.value("unit", "m");
     const double value = m.value("value", 0.0);
-    t += "<tr><td>" + html(m.value("key", "")) + "</td><td>" +
-         html(m.value("iso_name", m.value("isoName", ""))) + "</td><td class=num>" +
-         (unit == "m" ? number(value * 100, 1) + " cm" : number(value, 3) + " " + html(unit)) + "</td></tr>";
+    const std::string key = m.value("key", "");
+    t += "<tr><td>" + html(key) + "</td><td>" + html(m.value("iso_name", m.value("isoName", ""))) +
+         "</td><td class=num>" +
+         (unit == "m" ? number(value * 100, 1) + " cm" : number(value, 3) + " " + html(unit)) + "</td>";
+    if (withTruth) {
+      if (truth.contains(key))
+        t += "<td class=num>" + number(truth[key].value("truth_m", 0.0) * 100, 1) + " cm</td><td class=num>" +
+             number(truth[key].value("error_mm", 0.0), 1) + " mm</td>";
+      else
+        t += "<td></td><td></td>";
+    }
+    t += "</tr>";
   }
   return t + "</table>";
 }
@@ -263,7 +275,12 @@ Status writeReport(const StageContext& context, const exporter::AvatarExport& av
     for (const json& f : files["beside_photos"])
       page += image(l, f["file"].get<std::string>(), f["view"].get<std::string>());
   }
-  page += "<h2>Measurements</h2>" + measurementTable(report["measurements"]);
+  const json* truthMeasurements = nullptr;
+  if (report.contains("fit") && report["fit"].contains("truth") &&
+      report["fit"]["truth"].contains("measurements"))
+    truthMeasurements = &report["fit"]["truth"]["measurements"];
+  page += "<h2>Measurements</h2>" +
+          measurementTable(report["measurements"], truthMeasurements ? *truthMeasurements : json());
   page += "<h2>Fit quality</h2>" + qualityTable(report["fit"], report["scan"]);
   page +=
       "<h2>Devices</h2><table><tr><th>id</th><th>kind</th><th>frames</th><th>retries</th><th>state</th></tr>";

@@ -83,8 +83,31 @@ json parse(const std::string& text) {
   return json::parse(text);
 }
 
-// Avatar against the truth (simulated sessions): surface distances both ways and joint centres.
-Result<json> truthScore(const StageContext& context, const Mesh& avatar, const avatar::FittedBody& fitted) {
+// The avatar's measurements against the same measurements taken on the truth mesh with the truth joints
+// (mm, avatar minus truth); null when the truth lacks a landmark measureMesh needs.
+json measurementErrors(const Mesh& truth, const json& truthJoints,
+                       const std::vector<measure::Measurement>& avatarMeasurements) {
+  measure::Landmarks landmarks;
+  for (auto it = truthJoints.begin(); it != truthJoints.end(); ++it) {
+    const json& p = it.value();
+    landmarks[it.key()] = Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+  }
+  auto onTruth = measure::measureMesh(truth, landmarks);
+  if (!onTruth) return json{{"error", onTruth.error().message()}};
+  json out = json::object();
+  for (const measure::Measurement& t : *onTruth) {
+    for (const measure::Measurement& a : avatarMeasurements) {
+      if (a.key != t.key) continue;
+      out[t.key] = {{"truth_m", t.value}, {"avatar_m", a.value}, {"error_mm", 1000 * (a.value - t.value)}};
+    }
+  }
+  return out;
+}
+
+// Avatar against the truth (simulated sessions): surface distances both ways, joint centres and
+// measurements.
+Result<json> truthScore(const StageContext& context, const Mesh& avatar, const avatar::FittedBody& fitted,
+                        const std::vector<measure::Measurement>& measurements) {
   const fs::path reference = context.layout.truth() / "reference.ply";
   if (!fs::exists(reference)) return json();
   STATION_ASSIGN_OR_RETURN(const Mesh truth, readMesh(reference));
@@ -110,6 +133,7 @@ Result<json> truthScore(const StageContext& context, const Mesh& avatar, const a
       ++n;
     }
     out["joints"] = {{"compared", n}, {"mean_mm", n ? 1000 * sum / n : 0.0}, {"per_joint_mm", perJoint}};
+    out["measurements"] = measurementErrors(truth, truthJoints, measurements);
   }
   return out;
 }
@@ -190,7 +214,7 @@ Result<json> runFitStage(const StageContext& context) {
     shares[avatar::provenanceName(static_cast<avatar::Provenance>(k))] =
         fitted.provenance.empty() ? 0.0 : double(counts[k]) / fitted.provenance.size();
   summary["provenance"] = shares;
-  STATION_ASSIGN_OR_RETURN(const json truth, truthScore(context, captured, fitted));
+  STATION_ASSIGN_OR_RETURN(const json truth, truthScore(context, captured, fitted, measurements));
   if (!truth.is_null()) summary["truth"] = truth;
   summary["message"] = std::string("avatar fitted") + (scan ? " to the scan" : " from the photos only");
   return summary;

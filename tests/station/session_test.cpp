@@ -106,11 +106,17 @@ void checkReportHoldsTheDocumentedFields(const Session& s) {
   ASSERT_TRUE(report["fit"].contains("truth")) << report["fit"].dump();
   EXPECT_LT(report["fit"]["truth"]["avatar_to_truth"]["mean_mm"].get<double>(), 20.0);
   EXPECT_LT(report["scan"]["truth"]["scan_to_truth"]["mean_mm"].get<double>(), 5.0);
+  // ... measurements included: the truth mesh measured the same way, with the truth joints.
+  const json& tm = report["fit"]["truth"]["measurements"];
+  ASSERT_TRUE(tm.contains("stature") && tm.contains("waist_girth")) << tm.dump();
+  EXPECT_NEAR(tm["stature"]["truth_m"].get<double>(), 1.70, 0.03) << "the built-in visitor is 1.70 m tall";
+  EXPECT_LT(std::abs(tm["waist_girth"]["error_mm"].get<double>()), 25.0) << tm.dump();
   auto page = readFile(s.dir() / "report.html");
   ASSERT_TRUE(page);
   EXPECT_NE(page->find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(page->find("Measurements"), std::string::npos);
   EXPECT_NE(page->find("inside leg length"), std::string::npos) << "the measurement table lists ISO names";
+  EXPECT_NE(page->find("avatar − truth"), std::string::npos) << "simulated sessions show the measurement errors";
   EXPECT_EQ(page->find("src=\"preview/"), std::string::npos) << "the report must be self-contained";
 }
 
