@@ -9,7 +9,7 @@ FUZZ_SECONDS ?= 60
 CMAKE_COMMON := -G Ninja
 PACKAGES_FILE := .ci/debian-packages.txt
 
-.PHONY: demo test deps build release fuzz bench bench-session format format-check clean
+.PHONY: demo test deps build release fuzz bench bench-session bench-chain format format-check clean
 
 ## demo: build the release binaries and run one whole simulated session (station run on config/demo.yaml).
 demo: release
@@ -52,6 +52,12 @@ bench: release
 bench-session: release
 	tools/bench_session.py --station $(BUILD)/release/station/station --config config/demo.yaml --runs 3 \
 	    --out $(BUILD)/session_bench.json
+
+## bench-chain: whole sessions on the six MakeHuman bodies scored against the truth (tools/bench_chain.py),
+## $(BUILD)/chain_bench.json; needs ../shared/data or STATION_DATA_DIR.
+bench-chain: release
+	tools/bench_chain.py --station $(BUILD)/release/station/station --config config/demo.yaml \
+	    --out $(BUILD)/chain_bench.json
 
 ## format: apply .clang-format to every C++ file; format-check: fail if any file is not formatted.
 format:

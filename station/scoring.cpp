@@ -17,8 +17,7 @@ nlohmann::json SurfaceDistances::toJson(double tolerance) const {
           {"within_tolerance", withinTolerance}};
 }
 
-Result<SurfaceDistances> surfaceDistances(const Mesh& from, const Mesh& to, double tolerance,
-                                          double maxDistance) {
+Result<std::vector<double>> pointDistances(const Mesh& from, const Mesh& to, double maxDistance) {
   STATION_ASSIGN_OR_RETURN(const RayCaster caster, RayCaster::build(to));
   std::vector<Eigen::Vector3f> points(from.positions.size());
   for (std::size_t i = 0; i < points.size(); ++i)
@@ -26,16 +25,21 @@ Result<SurfaceDistances> surfaceDistances(const Mesh& from, const Mesh& to, doub
   std::vector<ClosestPoint> closest(points.size());
   caster.closestPoints(points, static_cast<float>(maxDistance), closest);
   std::vector<double> d(points.size());
+  for (std::size_t i = 0; i < d.size(); ++i)
+    d[i] = closest[i].found() ? std::min<double>(closest[i].distance, maxDistance) : maxDistance;
+  return d;
+}
+
+SurfaceDistances summariseDistances(std::vector<double> d, double tolerance) {
   SurfaceDistances s;
-  s.points = points.size();
-  if (points.empty()) return s;
+  s.points = d.size();
+  if (d.empty()) return s;
   double sum = 0, sum2 = 0;
   std::size_t within = 0;
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    d[i] = closest[i].found() ? std::min<double>(closest[i].distance, maxDistance) : maxDistance;
-    sum += d[i];
-    sum2 += d[i] * d[i];
-    within += d[i] <= tolerance;
+  for (double x : d) {
+    sum += x;
+    sum2 += x * x;
+    within += x <= tolerance;
   }
   s.mean = sum / d.size();
   s.rms = std::sqrt(sum2 / d.size());
@@ -44,6 +48,28 @@ Result<SurfaceDistances> surfaceDistances(const Mesh& from, const Mesh& to, doub
   s.p95 = d[std::min(d.size() - 1, static_cast<std::size_t>(0.95 * d.size()))];
   s.max = d.back();
   return s;
+}
+
+Result<SurfaceDistances> surfaceDistances(const Mesh& from, const Mesh& to, double tolerance,
+                                          double maxDistance) {
+  STATION_ASSIGN_OR_RETURN(std::vector<double> d, pointDistances(from, to, maxDistance));
+  return summariseDistances(std::move(d), tolerance);
+}
+
+std::string_view bodyPartOfSegment(std::string_view segment) {
+  auto has = [&](std::string_view part) { return segment.find(part) != std::string_view::npos; };
+  if (segment == "skull") return "head";
+  if (segment == "c2" || segment == "c4") return "neck";
+  if (has("upperarm") || has("clavicle") || has("scapula")) return "upper_arm";
+  if (has("forearm")) return "forearm";
+  if (has("hand") || has("thumb") || has("index") || has("middle") || has("ring") || has("pinky"))
+    return "hand";
+  if (has("thigh")) return "thigh";
+  if (has("calf")) return "calf";
+  if (has("foot") || has("tarsal") || has("talus") || has("hindfoot") || has("midproximal") ||
+      has("middistal"))
+    return "foot";
+  return "torso";
 }
 
 }  // namespace station

@@ -3,6 +3,8 @@
 // with the ray caster), as mean / RMS / p95 / max and the share within a tolerance.
 
 #include <nlohmann/json.hpp>
+#include <string_view>
+#include <vector>
 
 #include "core/mesh.h"
 #include "core/result.h"
@@ -16,9 +18,19 @@ struct SurfaceDistances {
   nlohmann::json toJson(double tolerance) const;
 };
 
-// Distances from every vertex of `from` to the surface `to` (searched up to maxDistance; farther counts as
+// Distance of every vertex of `from` to the surface `to` (m; searched up to maxDistance, farther counts as
 // maxDistance). Errors when `to` has no triangles.
+Result<std::vector<double>> pointDistances(const Mesh& from, const Mesh& to, double maxDistance = 0.2);
+
+// The statistics of a set of distances (m).
+SurfaceDistances summariseDistances(std::vector<double> distances, double tolerance);
+
+// Distances from every vertex of `from` to the surface `to`: pointDistances summarised.
 Result<SurfaceDistances> surfaceDistances(const Mesh& from, const Mesh& to, double tolerance,
                                           double maxDistance = 0.2);
+
+// The body part (head, neck, torso, upper_arm, forearm, hand, thigh, calf, foot) an H-Anim 1.1 segment
+// belongs to, for error breakdowns.
+std::string_view bodyPartOfSegment(std::string_view segment);
 
 }  // namespace station

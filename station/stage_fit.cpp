@@ -2,6 +2,7 @@
 // refinement onto scan.ply when there is one and fitting.refine.enabled, post-processing and measurements.
 // Writes body/fit.json, body/features.json, body/avatar.png, body/avatar_photo.ply, body/avatar_capture.ply.
 #include <array>
+#include <map>
 #include <optional>
 #include <system_error>
 
@@ -111,9 +112,26 @@ Result<json> truthScore(const StageContext& context, const Mesh& avatar, const a
   const fs::path reference = context.layout.truth() / "reference.ply";
   if (!fs::exists(reference)) return json();
   STATION_ASSIGN_OR_RETURN(const Mesh truth, readMesh(reference));
-  STATION_ASSIGN_OR_RETURN(const SurfaceDistances toTruth, surfaceDistances(avatar, truth, 0.002));
+  STATION_ASSIGN_OR_RETURN(const std::vector<double> toTruthPoints, pointDistances(avatar, truth));
   STATION_ASSIGN_OR_RETURN(const SurfaceDistances fromTruth, surfaceDistances(truth, avatar, 0.008));
-  json out{{"avatar_to_truth", toTruth.toJson(0.002)}, {"truth_to_avatar", fromTruth.toJson(0.008)}};
+  json out{{"avatar_to_truth", summariseDistances(toTruthPoints, 0.002).toJson(0.002)},
+           {"truth_to_avatar", fromTruth.toJson(0.008)}};
+  // Where the avatar is off: avatar -> truth by body part (the vertex's owning segment).
+  const body::GenericBody& generic = body::buildGenericBody();
+  if (toTruthPoints.size() == generic.grid.size()) {
+    std::map<std::string, std::vector<double>> byPart;
+    for (std::size_t v = 0; v < toTruthPoints.size(); ++v) {
+      const int segment = generic.grid[v].segment;
+      if (segment < 0) continue;
+      byPart[std::string(bodyPartOfSegment(hanim::joints()[segment].segment))].push_back(toTruthPoints[v]);
+    }
+    json parts = json::object();
+    for (auto& [part, d] : byPart) {
+      const SurfaceDistances s = summariseDistances(std::move(d), 0.002);
+      parts[part] = {{"points", s.points}, {"mean_mm", 1000 * s.mean}, {"p95_mm", 1000 * s.p95}};
+    }
+    out["avatar_to_truth_by_part"] = parts;
+  }
   const fs::path joints = context.layout.truth() / "joints.json";
   if (fs::exists(joints)) {
     STATION_ASSIGN_OR_RETURN(const std::string text, readFile(joints));

@@ -106,6 +106,13 @@ void checkReportHoldsTheDocumentedFields(const Session& s) {
   ASSERT_TRUE(report["fit"].contains("truth")) << report["fit"].dump();
   EXPECT_LT(report["fit"]["truth"]["avatar_to_truth"]["mean_mm"].get<double>(), 20.0);
   EXPECT_LT(report["scan"]["truth"]["scan_to_truth"]["mean_mm"].get<double>(), 5.0);
+  // ... broken down by body part (every part of the body has vertices) ...
+  const json& parts = report["fit"]["truth"]["avatar_to_truth_by_part"];
+  for (const char* part : {"head", "neck", "torso", "upper_arm", "forearm", "hand", "thigh", "calf", "foot"}) {
+    ASSERT_TRUE(parts.contains(part)) << parts.dump();
+    EXPECT_GT(parts[part]["points"].get<int>(), 20) << part;
+    EXPECT_LT(parts[part]["mean_mm"].get<double>(), 40.0) << part;
+  }
   // ... measurements included: the truth mesh measured the same way, with the truth joints.
   const json& tm = report["fit"]["truth"]["measurements"];
   ASSERT_TRUE(tm.contains("stature") && tm.contains("waist_girth")) << tm.dump();

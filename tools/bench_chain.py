@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""Whole-chain accuracy benchmark: one simulated session per MakeHuman body (capture, fusion, photo-cloning,
+refinement, post-processing, measurement: the product as a booth runs it, not a stage fed a stand-in),
+each scored by the station against the simulated truth (report.json fit.truth). Writes every figure per body
+to JSON and prints a Markdown table. With --photo-only the same bodies are fitted from the photos alone
+(fitting.refine.enabled=false) so the two stages can be compared.
+
+usage: tools/bench_chain.py [--station build/release/station/station] [--config config/demo.yaml]
+                            [--data ../shared/data] [--presets base,male_average,...] [--photo-only]
+                            [--out build/chain_bench.json]
+"""
+import argparse, json, os, shutil, subprocess, sys, tempfile
+
+PRESETS = ["base", "male_average", "female_average", "male_heavy_short", "female_slim_tall", "female_heavy"]
+MEASURES = ["stature", "neck_girth", "chest_girth", "waist_girth", "hip_girth", "inseam", "shoulder_breadth"]
+
+
+def data_dir(given):
+    for d in [given, os.environ.get("STATION_DATA_DIR"), os.path.join(os.path.dirname(__file__), "..", "..",
+                                                                        "shared", "data")]:
+        if d and os.path.isdir(os.path.join(d, "bodies", "makehuman")):
+            return os.path.abspath(d)
+    sys.exit("bench_chain: no reference data: pass --data DIR or set STATION_DATA_DIR (the folder holding "
+             "bodies/makehuman)")
+
+
+def run_one(station, config, sessions, sets):
+    cmd = [station, "run", config, "--sessions", sessions, "--events", "quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"station run failed ({p.returncode}): {' '.join(cmd)}\n{p.stderr}")
+    sid = next(d for d in os.listdir(sessions) if os.path.isdir(os.path.join(sessions, d)))
+    report = json.load(open(os.path.join(sessions, sid, "report.json")))
+    fit = report["fit"]
+    truth = fit.get("truth", {})
+    row = {
+        "avatar_to_truth_mean_mm": truth["avatar_to_truth"]["mean_mm"],
+        "avatar_to_truth_p95_mm": truth["avatar_to_truth"]["p95_mm"],
+        "truth_to_avatar_p95_mm": truth["truth_to_avatar"]["p95_mm"],
+        "avatar_to_truth_by_part": truth.get("avatar_to_truth_by_part"),
+        "joints_mean_mm": truth.get("joints", {}).get("mean_mm"),
+        "per_joint_mm": truth.get("joints", {}).get("per_joint_mm"),
+        "measurement_error_mm": {k: v["error_mm"] for k, v in truth.get("measurements", {}).items()
+                                 if isinstance(v, dict)},
+        "provenance": fit.get("provenance"),
+        "photo_ms": fit.get("photo", {}).get("ms"),
+        "refine_ms": fit.get("refine", {}).get("ms", {}).get("total"),
+        "fit_s": fit.get("seconds"),
+        "warnings": report.get("warnings", []),
+    }
+    return row
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--station", default="build/release/station/station")
+    ap.add_argument("--config", default="config/demo.yaml")
+    ap.add_argument("--data", default=None)
+    ap.add_argument("--presets", default=",".join(PRESETS))
+    ap.add_argument("--photo-only", action="store_true")
+    ap.add_argument("--out", default="build/chain_bench.json")
+    a = ap.parse_args()
+    mh = os.path.join(data_dir(a.data), "bodies", "makehuman")
+    work = tempfile.mkdtemp(prefix="station-chain-")
+    rows = {}
+    try:
+        for preset in a.presets.split(","):
+            sets = ["sim.body.source=makehuman", f"sim.body.makehuman.preset={preset}",
+                    f"sim.body.makehuman.dir={mh}"]
+            if a.photo_only:
+                sets.append("fitting.refine.enabled=false")
+            rows[preset] = run_one(a.station, a.config, os.path.join(work, preset), sets)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    result = {"config": a.config, "photo_only": a.photo_only, "bodies": rows}
+    os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
+    json.dump(result, open(a.out, "w"), indent=2)
+    head = "| body | a→t mean | a→t p95 | t→a p95 | joints | scan % | " + " | ".join(MEASURES) + " | warnings |"
+    print(head + "\n|" + "---|" * (head.count("|") - 1))
+    for preset, r in rows.items():
+        m = r["measurement_error_mm"]
+        scan = 100 * (r["provenance"] or {}).get("scan", 0)
+        print(f"| {preset} | {r['avatar_to_truth_mean_mm']:.1f} | {r['avatar_to_truth_p95_mm']:.1f} | "
+              f"{r['truth_to_avatar_p95_mm']:.1f} | {r['joints_mean_mm'] or 0:.0f} | {scan:.0f} | " +
+              " | ".join(f"{m[k]:+.0f}" if k in m else "" for k in MEASURES) + f" | {len(r['warnings'])} |")
+    parts = list(next(iter(rows.values()))["avatar_to_truth_by_part"] or {})
+    if parts:
+        print("\navatar → truth p95 by body part (mm)\n\n| body | " + " | ".join(parts) + " |\n|" +
+              "---|" * (len(parts) + 1))
+        for preset, r in rows.items():
+            by = r["avatar_to_truth_by_part"] or {}
+            print(f"| {preset} | " + " | ".join(f"{by[p]['p95_mm']:.1f}" if p in by else "" for p in parts) + " |")
+    print(f"(mm; measurements: avatar − truth mesh measured the same way) wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()
