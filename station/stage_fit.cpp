@@ -139,18 +139,24 @@ Result<json> truthScore(const StageContext& context, const Mesh& avatar, const a
     const json truthJoints = parse(text).at("joints");
     double sum = 0;
     std::size_t n = 0;
-    json perJoint = json::object();
+    json perJoint = json::object(), offsets = json::object();
     const auto& defs = hanim::joints();
     for (std::size_t j = 0; j < defs.size(); ++j) {
       const std::string name(defs[j].name);
       if (!truthJoints.contains(name)) continue;
       const json& p = truthJoints[name];
-      const double e = (centres[j] - Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>())).norm();
+      const Vec3 offset = centres[j] - Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+      const double e = offset.norm();
       perJoint[name] = e * 1000;
+      offsets[name] = {1000 * offset.x(), 1000 * offset.y(), 1000 * offset.z()};
       sum += e;
       ++n;
     }
-    out["joints"] = {{"compared", n}, {"mean_mm", n ? 1000 * sum / n : 0.0}, {"per_joint_mm", perJoint}};
+    // offset_mm: avatar minus truth (x, y, z): what is systematic (skeleton conventions) shows across bodies.
+    out["joints"] = {{"compared", n},
+                     {"mean_mm", n ? 1000 * sum / n : 0.0},
+                     {"per_joint_mm", perJoint},
+                     {"offset_mm", offsets}};
     out["measurements"] = measurementErrors(truth, truthJoints, measurements);
   }
   return out;

@@ -7,7 +7,7 @@ to JSON and prints a Markdown table. With --photo-only the same bodies are fitte
 
 usage: tools/bench_chain.py [--station build/release/station/station] [--config config/demo.yaml]
                             [--data ../shared/data] [--presets base,male_average,...] [--photo-only]
-                            [--out build/chain_bench.json]
+                            [--set key=value]... [--out build/chain_bench.json]
 """
 import argparse, json, os, shutil, subprocess, sys, tempfile
 
@@ -42,6 +42,7 @@ def run_one(station, config, sessions, sets):
         "avatar_to_truth_by_part": truth.get("avatar_to_truth_by_part"),
         "joints_mean_mm": truth.get("joints", {}).get("mean_mm"),
         "per_joint_mm": truth.get("joints", {}).get("per_joint_mm"),
+        "joint_offset_mm": truth.get("joints", {}).get("offset_mm"),
         "measurement_error_mm": {k: v["error_mm"] for k, v in truth.get("measurements", {}).items()
                                  if isinstance(v, dict)},
         "provenance": fit.get("provenance"),
@@ -60,6 +61,7 @@ def main():
     ap.add_argument("--data", default=None)
     ap.add_argument("--presets", default=",".join(PRESETS))
     ap.add_argument("--photo-only", action="store_true")
+    ap.add_argument("--set", action="append", default=[], help="extra key=value passed to every station run")
     ap.add_argument("--out", default="build/chain_bench.json")
     a = ap.parse_args()
     mh = os.path.join(data_dir(a.data), "bodies", "makehuman")
@@ -71,19 +73,35 @@ def main():
                     f"sim.body.makehuman.dir={mh}"]
             if a.photo_only:
                 sets.append("fitting.refine.enabled=false")
+            sets += a.set
             rows[preset] = run_one(a.station, a.config, os.path.join(work, preset), sets)
     finally:
         shutil.rmtree(work, ignore_errors=True)
-    result = {"config": a.config, "photo_only": a.photo_only, "bodies": rows}
+    # Joint centres: the MakeHuman skeleton places its joints by its own conventions (e.g. its spine03 at the
+    # back, its foot joint ahead of the H-Anim talocrural centre), a per-joint offset common to every body.
+    # The error left once that offset (estimated on the OTHER bodies: leave-one-out) is removed is what the fit
+    # gets wrong for this visitor.
+    for preset, r in rows.items():
+        others = [o["joint_offset_mm"] for p, o in rows.items() if p != preset and o["joint_offset_mm"]]
+        mine = r["joint_offset_mm"]
+        if not others or not mine:
+            continue
+        errs = []
+        for j, v in mine.items():
+            bias = [sum(o[j][k] for o in others if j in o) / len(others) for k in range(3)]
+            errs.append(sum((v[k] - bias[k]) ** 2 for k in range(3)) ** 0.5)
+        r["joints_bias_removed_mean_mm"] = sum(errs) / len(errs)
+    result = {"config": a.config, "photo_only": a.photo_only, "set": a.set, "bodies": rows}
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
     json.dump(result, open(a.out, "w"), indent=2)
-    head = "| body | a→t mean | a→t p95 | t→a p95 | joints | scan % | " + " | ".join(MEASURES) + " | warnings |"
+    head = "| body | a→t mean | a→t p95 | t→a p95 | joints | joints −bias | scan % | " + " | ".join(MEASURES) + " | warnings |"
     print(head + "\n|" + "---|" * (head.count("|") - 1))
     for preset, r in rows.items():
         m = r["measurement_error_mm"]
         scan = 100 * (r["provenance"] or {}).get("scan", 0)
         print(f"| {preset} | {r['avatar_to_truth_mean_mm']:.1f} | {r['avatar_to_truth_p95_mm']:.1f} | "
-              f"{r['truth_to_avatar_p95_mm']:.1f} | {r['joints_mean_mm'] or 0:.0f} | {scan:.0f} | " +
+              f"{r['truth_to_avatar_p95_mm']:.1f} | {r['joints_mean_mm'] or 0:.0f} | "
+              f"{r.get('joints_bias_removed_mean_mm', float('nan')):.0f} | {scan:.0f} | " +
               " | ".join(f"{m[k]:+.0f}" if k in m else "" for k in MEASURES) + f" | {len(r['warnings'])} |")
     parts = list(next(iter(rows.values()))["avatar_to_truth_by_part"] or {})
     if parts:
