@@ -52,6 +52,8 @@ Result<double> extremeHorizontalGirth(const Mesh& mesh, double x, double z, doub
 struct TorsoLevel {
   double girth = std::numeric_limits<double>::quiet_NaN();
   double front = -std::numeric_limits<double>::infinity();
+  double left = -std::numeric_limits<double>::infinity();  // largest x of the piece
+  double right = std::numeric_limits<double>::infinity();  // smallest x of the piece
 };
 TorsoLevel torsoLevel(const Mesh& mesh, double x, double y, double z) {
   const detail::Section s = detail::cut(mesh, Vec3(x, y, z), Vec3::UnitY());
@@ -61,8 +63,12 @@ TorsoLevel torsoLevel(const Mesh& mesh, double x, double y, double z) {
   out.girth = detail::hullPerimeter(s, piece);
   for (std::size_t i = 0; i < s.a.size(); ++i) {
     if (s.piece[i] != piece) continue;
-    for (const Eigen::Vector2d& q : {s.a[i], s.b[i]})
-      out.front = std::max(out.front, (s.origin + q.x() * s.e1 + q.y() * s.e2).z());
+    for (const Eigen::Vector2d& q : {s.a[i], s.b[i]}) {
+      const Vec3 p = s.origin + q.x() * s.e1 + q.y() * s.e2;
+      out.front = std::max(out.front, p.z());
+      out.left = std::max(out.left, p.x());
+      out.right = std::min(out.right, p.x());
+    }
   }
   return out;
 }
@@ -149,10 +155,14 @@ Result<std::vector<Measurement>> measureMesh(const Mesh& mesh, const Landmarks& 
   const double zTorso = 0.5 * (midSh.z() + midHip.z());
   {
     // At the level of the chest's (bust's) greatest forward prominence between 10 % and 45 % of the way
-    // from the shoulder joints down to the hip joints: a surface landmark, like the bust points.
+    // from the shoulder joints down to the hip joints: a surface landmark, like the bust points. Under the
+    // arms: levels where the torso's piece still reaches past both shoulder joints (arms joined to it above
+    // the armpits) do not count.
     TorsoLevel bust;
+    const double xOut = std::max(shL.x(), shR.x()), xIn = std::min(shL.x(), shR.x());
     for (double s = 0.10; s <= 0.45 + 1e-9; s += 0.02) {
       const TorsoLevel l = torsoLevel(mesh, midSh.x(), midSh.y() - s * torso, zTorso);
+      if (l.left > xOut && l.right < xIn) continue;
       if (std::isfinite(l.girth) && l.front > bust.front) bust = l;
     }
     if (!std::isfinite(bust.girth))

@@ -347,6 +347,14 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
         const CameraModel& cam = *view->camera;
         std::vector<double> sp(K, kNaN), sm(K, kNaN);
         std::vector<Vec3> wdir(K, Vec3::Zero());
+        // The occluding parts' projections, once per view and pass.
+        std::vector<Eigen::Vector2d> occluderPx;
+        if (view->occluders != nullptr && view->occluders->size() == n) {
+          for (std::size_t v = 0; v < n; ++v)
+            if ((*view->occluders)[v])
+              if (auto q = cam.project(P[v])) occluderPx.push_back(*q);
+        }
+        bool anyOccluded = false;
         for (int k = 0; k < K; ++k) {
           if (centre[k].y() > view->maxContourHeight) continue;
           const Vec3 a = (centre[std::min(K - 1, k + 1)] - centre[std::max(0, k - 1)]);
@@ -374,15 +382,60 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
           }
           if (tmax < 1e-3 || tmin > -1e-3) continue;
           const double occ = view->occlusionFactor > 0 ? view->occlusionFactor : options.occlusionFactor;
-          const double mp = marchToEdge(*view->mask, *pc, e, occ * tmax * pxPerM, pxPerM);
-          const double mm = marchToEdge(*view->mask, *pc, -e, occ * -tmin * pxPerM, pxPerM);
+          // A side whose edge an occluding part may make at this height is left to the neighbours: the part
+          // projects (within 1.5 cm across the limb) between 70 % of the contour's extent and 2 cm beyond
+          // it, so it overlaps or touches that edge (a part seen apart, behind a gap, does not matter: the
+          // march stops in the gap).
+          bool hidePlus = false, hideMinus = false;
+          const Eigen::Vector2d across(-e.y(), e.x());
+          for (const Eigen::Vector2d& q : occluderPx) {
+            if (std::abs((q - *pc).dot(across)) > 0.015 * pxPerM) continue;
+            const double t = (q - *pc).dot(e) / pxPerM;
+            hidePlus = hidePlus || (t > 0.7 * tmax && t < tmax + 0.02);
+            hideMinus = hideMinus || (t < 0.7 * tmin && t > tmin - 0.02);
+          }
+          const double mp = hidePlus ? kNaN : marchToEdge(*view->mask, *pc, e, occ * tmax * pxPerM, pxPerM);
+          const double mm =
+              hideMinus ? kNaN : marchToEdge(*view->mask, *pc, -e, occ * -tmin * pxPerM, pxPerM);
           double a1 = std::isfinite(mp) ? mp / tmax : kNaN;
           double a2 = std::isfinite(mm) ? mm / -tmin : kNaN;
+          if (hidePlus || hideMinus) {
+            anyOccluded = true;
+            sp[k] = std::isfinite(a1) ? std::clamp(a1, lo, hi) : kNaN;
+            sm[k] = std::isfinite(a2) ? std::clamp(a2, lo, hi) : kNaN;
+            continue;
+          }
           if (!std::isfinite(a1) && !std::isfinite(a2)) continue;
           if (!std::isfinite(a1)) a1 = a2;
           if (!std::isfinite(a2)) a2 = a1;
           sp[k] = std::clamp(a1, lo, hi);
           sm[k] = std::clamp(a2, lo, hi);
+        }
+        // Occluded sides: interpolated along the stack from the nearest fitted contours on either side
+        // (the nearest one when only one side has any); the other side of the same contour when none.
+        if (anyOccluded) {
+          for (std::vector<double>* side : {&sp, &sm}) {
+            std::vector<double> filled = *side;
+            for (int k = 0; k < K; ++k) {
+              if (std::isfinite((*side)[k]) || wdir[k].isZero()) continue;
+              int a = k - 1, b = k + 1;
+              while (a >= 0 && !std::isfinite((*side)[a]))
+                --a;
+              while (b < K && !std::isfinite((*side)[b]))
+                ++b;
+              if (a >= 0 && b < K)
+                filled[k] = (*side)[a] + ((*side)[b] - (*side)[a]) * (k - a) / double(b - a);
+              else if (a >= 0)
+                filled[k] = (*side)[a];
+              else if (b < K)
+                filled[k] = (*side)[b];
+            }
+            *side = filled;
+          }
+          for (int k = 0; k < K; ++k) {
+            if (!std::isfinite(sp[k])) sp[k] = sm[k];
+            if (!std::isfinite(sm[k])) sm[k] = sp[k];
+          }
         }
         // Neighbours stay smooth: [1 2 1] over valid contours.
         std::vector<double> sp2 = sp, sm2 = sm;

@@ -3,6 +3,7 @@
 // matched features (photo vs the posed generic body seen by the same cameras), and the fine fit of every
 // contour to the silhouette edges in the front and side views.
 
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <vector>
@@ -22,6 +23,11 @@ struct FitView {
   // Contours whose centre lies above this height (world y, m) are not fitted to this view: e.g. the torso
   // above the armpits in the front view, where the silhouette's edge is the arm's, not the torso's.
   double maxContourHeight = std::numeric_limits<double>::infinity();
+  // Optional, per vertex: 1 for the vertices of parts that can lie over the fitted contours in this view
+  // (arms and hands over the torso in the side views, hands beside the thighs). A contour side whose
+  // silhouette edge such a part may make (its projection reaches that side's edge at the contour's height)
+  // is not fitted to this view; it takes the scale interpolated from the contours above and below.
+  const std::vector<std::uint8_t>* occluders = nullptr;
 };
 
 // The pose of the generic skeleton for a posture (shoulders, elbows, hips), root translation zero.
