@@ -159,6 +159,12 @@ std::string qualityTable(const json& fit, const json& fuse) {
       row("avatar → truth, p95", number(truth["avatar_to_truth"]["p95_mm"], 2) + " mm");
       row("truth → avatar, p95", number(truth["truth_to_avatar"]["p95_mm"], 2) + " mm");
     }
+    if (truth.contains("avatar_to_truth_by_part")) {
+      std::string parts;
+      for (auto& [part, v] : truth["avatar_to_truth_by_part"].items())
+        parts += (parts.empty() ? "" : ", ") + part + " " + number(v["p95_mm"], 1);
+      row("avatar → truth p95 by body part (mm)", html(parts));
+    }
     if (truth.contains("joints"))
       row("joint centres vs truth, mean", number(truth["joints"]["mean_mm"], 1) + " mm");
   }

@@ -124,6 +124,7 @@ void checkReportHoldsTheDocumentedFields(const Session& s) {
   EXPECT_NE(page->find("Measurements"), std::string::npos);
   EXPECT_NE(page->find("inside leg length"), std::string::npos) << "the measurement table lists ISO names";
   EXPECT_NE(page->find("avatar − truth"), std::string::npos) << "simulated sessions show the measurement errors";
+  EXPECT_NE(page->find("p95 by body part"), std::string::npos) << "and where the avatar is off";
   EXPECT_EQ(page->find("src=\"preview/"), std::string::npos) << "the report must be self-contained";
 }
 
