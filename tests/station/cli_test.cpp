@@ -19,6 +19,16 @@ CliRun run(std::vector<std::string> args) {
   return testing::runCli(std::move(args));
 }
 
+// A 1.8 m tall thin box (0.3 x 1.8 x 0.2 m) in millimetres, as ASCII OBJ.
+std::string boxObj() {
+  std::string obj;
+  for (int i = 0; i < 8; ++i) {
+    obj += "v " + std::to_string((i & 1) * 300) + " " + std::to_string(((i >> 1) & 1) * 1800) + " " +
+           std::to_string(((i >> 2) & 1) * 200) + "\n";
+  }
+  return obj + "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+}
+
 TEST(StationCli, HelpAndVersion) {
   CliRun help = run({"--help"});
   EXPECT_EQ(help.code, kExitOk);
@@ -40,14 +50,7 @@ TEST(StationCli, UsageErrors) {
 
 TEST(StationCli, InfoOnASmallMesh) {
   const auto dir = testing::makeTempDir("cli");
-  // A 1.8 m tall thin box in millimetres, written as ASCII OBJ.
-  std::string obj;
-  for (int i = 0; i < 8; ++i) {
-    obj += "v " + std::to_string((i & 1) * 300) + " " + std::to_string(((i >> 1) & 1) * 1800) + " " +
-           std::to_string(((i >> 2) & 1) * 200) + "\n";
-  }
-  obj += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
-  ASSERT_TRUE(writeFileAtomic(dir / "box.obj", obj));
+  ASSERT_TRUE(writeFileAtomic(dir / "box.obj", boxObj()));
   CliRun r = run({"info", (dir / "box.obj").string()});
   EXPECT_EQ(r.code, kExitOk) << r.err;
   EXPECT_NE(r.out.find("vertices:    8"), std::string::npos) << r.out;
@@ -64,14 +67,7 @@ TEST(StationCli, InfoOnASmallMesh) {
 
 TEST(StationCli, RenderMeshFilesAndAHeightBand) {
   const auto dir = testing::makeTempDir("cli_render");
-  // Two boxes in millimetres: 0..1800 tall, and a small one floating at 1500..1700.
-  std::string obj;
-  for (int i = 0; i < 8; ++i) {
-    obj += "v " + std::to_string((i & 1) * 300) + " " + std::to_string(((i >> 1) & 1) * 1800) + " " +
-           std::to_string(((i >> 2) & 1) * 200) + "\n";
-  }
-  obj += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
-  ASSERT_TRUE(writeFileAtomic(dir / "box.obj", obj));
+  ASSERT_TRUE(writeFileAtomic(dir / "box.obj", boxObj()));
   CliRun r = run({"render", (dir / "box.obj").string(), (dir / "box.obj").string(), "--out",
                   (dir / "box.png").string(), "--tile-width", "40", "--tile-height", "60"});
   ASSERT_EQ(r.code, kExitOk) << r.err;

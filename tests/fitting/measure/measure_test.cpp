@@ -42,6 +42,16 @@ Mesh ellipticCylinder(double a, double b, double y0, double y1, double cx = 0, d
   return m;
 }
 
+// The fitted body's capture joint centres by H-Anim name.
+Landmarks jointLandmarks(const avatar::FittedBody& fitted) {
+  Landmarks landmarks;
+  auto centres = avatar::captureJointCentres(fitted);
+  if (!centres) return landmarks;
+  for (std::size_t j = 0; j < centres->size(); ++j)
+    landmarks[std::string(hanim::joints()[j].name)] = (*centres)[j];
+  return landmarks;
+}
+
 double ramanujan(double a, double b) {
   const double h = (a - b) * (a - b) / ((a + b) * (a + b));
   return kPi * (a + b) * (1 + 3 * h / (10 + std::sqrt(4 - 3 * h)));
@@ -99,11 +109,8 @@ TEST(Measure, GenericBodyMeasurementsArePlausible) {
   EXPECT_LT(v["waist_girth"], v["hip_girth"]);
   // Same numbers through measureMesh on the capture skin with the joint centres as landmarks.
   auto mesh = avatar::captureMesh(generic, fitted);
-  auto centres = avatar::captureJointCentres(fitted);
-  ASSERT_TRUE(mesh && centres);
-  Landmarks landmarks;
-  for (std::size_t j = 0; j < centres->size(); ++j)
-    landmarks[std::string(hanim::joints()[j].name)] = (*centres)[j];
+  ASSERT_TRUE(mesh);
+  Landmarks landmarks = jointLandmarks(fitted);
   auto again = measureMesh(*mesh, landmarks);
   ASSERT_TRUE(again);
   ASSERT_EQ(again->size(), ms->size());
@@ -121,11 +128,8 @@ TEST(Measure, SurfaceLevelledMeasurementsDoNotHangOnTheJoints) {
   const body::GenericBody& generic = body::buildGenericBody();
   const avatar::FittedBody fitted = avatar::genericFitted(generic);
   auto mesh = avatar::captureMesh(generic, fitted);
-  auto centres = avatar::captureJointCentres(fitted);
-  ASSERT_TRUE(mesh && centres);
-  Landmarks landmarks;
-  for (std::size_t j = 0; j < centres->size(); ++j)
-    landmarks[std::string(hanim::joints()[j].name)] = (*centres)[j];
+  ASSERT_TRUE(mesh);
+  Landmarks landmarks = jointLandmarks(fitted);
   Landmarks moved = landmarks;
   moved["l_shoulder"] += Vec3(-0.01, 0.02, 0.01);  // up, inward and forward
   moved["r_shoulder"] += Vec3(0.01, 0.02, 0.01);
