@@ -414,23 +414,23 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
         // Occluded sides: interpolated along the stack from the nearest fitted contours on either side
         // (the nearest one when only one side has any); the other side of the same contour when none.
         if (anyOccluded) {
-          for (std::vector<double>* side : {&sp, &sm}) {
-            std::vector<double> filled = *side;
+          for (std::vector<double>* scales : {&sp, &sm}) {
+            std::vector<double> filled = *scales;
             for (int k = 0; k < K; ++k) {
-              if (std::isfinite((*side)[k]) || wdir[k].isZero()) continue;
+              if (std::isfinite((*scales)[k]) || wdir[k].isZero()) continue;
               int a = k - 1, b = k + 1;
-              while (a >= 0 && !std::isfinite((*side)[a]))
+              while (a >= 0 && !std::isfinite((*scales)[a]))
                 --a;
-              while (b < K && !std::isfinite((*side)[b]))
+              while (b < K && !std::isfinite((*scales)[b]))
                 ++b;
               if (a >= 0 && b < K)
-                filled[k] = (*side)[a] + ((*side)[b] - (*side)[a]) * (k - a) / double(b - a);
+                filled[k] = (*scales)[a] + ((*scales)[b] - (*scales)[a]) * (k - a) / double(b - a);
               else if (a >= 0)
-                filled[k] = (*side)[a];
+                filled[k] = (*scales)[a];
               else if (b < K)
-                filled[k] = (*side)[b];
+                filled[k] = (*scales)[b];
             }
-            *side = filled;
+            *scales = filled;
           }
           for (int k = 0; k < K; ++k) {
             if (!std::isfinite(sp[k])) sp[k] = sm[k];
