@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <string>
 
+#include "core/log.h"
 #include "core/parallel.h"
 #include "fitting/hanim/hanim.h"
 #include "fitting/refine/stages.h"
@@ -62,6 +65,81 @@ void smooth(const body::GenericBody& generic, const std::vector<std::vector<std:
 }
 
 enum Gate : std::uint8_t { kAccepted, kNoHit, kNormal, kConfidence, kSegment, kStep, kFeatureGate };
+
+// See projectToScan: moves candidate vertices (not feature, untangled or refused as spikes) onto the scan
+// along their current normal within options.relandDistance, keeping those whose move folds a triangle
+// where they were. Returns how many vertices landed; their gate becomes kAccepted.
+template <typename FoldCheck>
+Result<int> reland(const body::GenericBody& generic, const ScanIndex& scan, const RefineOptions& options,
+                   const std::vector<std::vector<std::uint32_t>>& nb,
+                   const std::vector<std::uint8_t>& feature, const std::vector<std::uint8_t>& touched,
+                   FoldCheck& foldedTriangles, std::vector<std::uint8_t>& gate, std::vector<Vec3>& current) {
+  const std::size_t n = current.size();
+  const float cosGate = static_cast<float>(std::cos(options.maxNormalAngleDeg * kPi / 180.0));
+  std::vector<std::uint8_t> landedOnce(n, 0);
+  for (int pass = 0; pass < options.relandPasses; ++pass) {
+    const Mesh m = skinMesh(generic, current);
+    std::vector<std::uint32_t> cand;
+    for (std::size_t v = 0; v < n; ++v)
+      if (!feature[v] && (touched[v] || gate[v] == kStep) && m.normals[v].squaredNorm() > 0)
+        cand.push_back(static_cast<std::uint32_t>(v));
+    if (cand.empty()) break;
+    std::vector<Vec3f> origins(cand.size()), dirs(cand.size());
+    for (std::size_t i = 0; i < cand.size(); ++i) {
+      origins[i] = current[cand[i]].cast<float>();
+      dirs[i] = m.normals[cand[i]];
+    }
+    std::vector<Hit> hits(cand.size());
+    scan.caster.nearestAlongLines(origins, dirs, static_cast<float>(options.relandDistance), hits);
+    std::vector<Vec3> trial = current;
+    std::vector<std::uint8_t> moved(n, 0);
+    for (std::size_t i = 0; i < cand.size(); ++i) {
+      const Hit& h = hits[i];
+      if (!h.hit() || scan.triangleNormals[h.triangle].dot(dirs[i]) < cosGate) continue;
+      if (scan.confidenceAt(h.triangle, h.u, h.v) < options.minConfidence) continue;
+      trial[cand[i]] = (origins[i] + h.t * dirs[i]).cast<double>();
+      moved[cand[i]] = 1;
+    }
+    // Corners (and their moved neighbours) of triangles the move folds stay where they were.
+    for (int check = 0; check < 4; ++check) {
+      STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> folded, foldedTriangles(trial));
+      if (folded.empty()) break;
+      bool reverted = false;
+      for (std::uint32_t tri : folded)
+        for (int k = 0; k < 3; ++k) {
+          const std::uint32_t v = generic.skin.triangles[tri][k];
+          auto revert = [&](std::uint32_t u) {
+            if (!moved[u]) return;
+            moved[u] = 0;
+            trial[u] = current[u];
+            reverted = true;
+          };
+          revert(v);
+          for (std::uint32_t u : nb[v])
+            revert(u);
+        }
+      if (!reverted || check == 3) {
+        // Folds this pass cannot remove by reverting its own moves: keep the untangled skin.
+        STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> left, foldedTriangles(trial));
+        if (!left.empty()) {
+          trial = current;
+          std::fill(moved.begin(), moved.end(), 0);
+        }
+        break;
+      }
+    }
+    int landed = 0;
+    for (std::size_t v = 0; v < n; ++v)
+      if (moved[v]) {
+        gate[v] = kAccepted;
+        landedOnce[v] = 1;
+        ++landed;
+      }
+    current.swap(trial);
+    if (landed == 0) break;
+  }
+  return static_cast<int>(std::count(landedOnce.begin(), landedOnce.end(), 1));
+}
 
 }  // namespace
 
@@ -243,11 +321,21 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
   // fold-free).
   constexpr int kUntangleSteps = 12;
   constexpr int kMaxUntangleRing = 6;
-  constexpr int kUntangleIterations = 5;  // Jacobi steps (weight 0.5) per untangle step
-  constexpr int kFallbackSteps = 3;       // photo-shape fall-backs, core radius 2, 3, 4 rings
-  constexpr int kRampRings = 6;           // rings over which a fall-back fades back to the refined shape
+  constexpr int kUntangleIterations = 5;    // Jacobi steps (weight 0.5) per untangle step
+  constexpr int kFallbackSteps = 3;         // photo-shape fall-backs, core radius 2, 3, 4 rings
+  constexpr int kRampRings = 6;             // rings over which a fall-back fades back to the refined shape
+  std::vector<std::uint8_t> touched(n, 0);  // displacement changed by untangling or a fall-back
   for (int step = 0; step < kUntangleSteps + kFallbackSteps; ++step) {
     STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> folded, foldedTriangles(current));
+    if (logger("refine")->should_log(spdlog::level::debug)) {  // where the folds are, per step
+      std::map<std::string, int> bySegment;
+      for (std::uint32_t tri : folded)
+        ++bySegment[std::string(hanim::joints()[generic.triangleSegment[tri]].segment)];
+      std::string text;
+      for (const auto& [name, count] : bySegment)
+        text += " " + name + ":" + std::to_string(count);
+      logger("refine")->debug("fold step {}: {} folded triangles{}", step, folded.size(), text);
+    }
     if (folded.empty()) break;
     const bool fallback = step >= kUntangleSteps;
     const int core = fallback ? 2 + (step - kUntangleSteps) : std::min(step + 1, kMaxUntangleRing);
@@ -278,6 +366,8 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
       for (std::size_t v = 0; v < n; ++v)
         if (ring[v] >= 0 && ring[v] <= core && !nb[v].empty())
           inside.push_back(static_cast<std::uint32_t>(v));
+      for (std::uint32_t v : inside)
+        touched[v] = 1;
       for (int it = 0; it < kUntangleIterations; ++it) {
         std::vector<Vec3> next = displacement;
         for (std::uint32_t v : inside) {
@@ -295,6 +385,7 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
       for (std::size_t v = 0; v < n; ++v) {
         if (ring[v] < 0) continue;
         if (ring[v] <= core && gate[v] == kAccepted) gate[v] = kStep;
+        touched[v] = 1;
         displacement[v] *= std::clamp(static_cast<double>(ring[v] - core) / kRampRings, 0.0, 1.0);
       }
     }
@@ -302,6 +393,15 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
       current[v] = photo[v] + displacement[v];
   }
 
+  // Re-landing: skin the untangling moved off the scan, and spikes, go back onto the scan along their
+  // current normal where it lies within kRelandDistance, unless that folds a triangle again (then those
+  // corners keep their untangled place).
+  if (options.relandPasses > 0) {
+    STATION_ASSIGN_OR_RETURN(result.relanded, reland(generic, scan, options, nb, feature, touched,
+                                                     foldedTriangles, gate, current));
+    for (std::size_t v = 0; v < n; ++v)
+      displacement[v] = current[v] - photo[v];
+  }
   fitted.provenance.assign(n, avatar::Provenance::kPhoto);
   for (std::size_t v = 0; v < n; ++v) {
     switch (gate[v]) {

@@ -54,6 +54,12 @@ ConfigSchema refineConfigSchema() {
               "posture correspondences farther than this are ignored");
   s.addDouble(p + "posture_max_angle_deg", d.postureMaxAngleDeg, 0.0, 90.0, "deg",
               "largest correction of one joint in one pass");
+  s.addBool(p + "fit_head", d.fitHead, "fit the head's position, per-axis scale and turn to the scan");
+  s.addInt(p + "head_iterations", d.headIterations, 0, 50, "", "head fit rounds");
+  s.addDouble(p + "head_min_scale", d.headMinScale, 0.5, 1.0, "", "smallest head scale along an axis");
+  s.addDouble(p + "head_max_scale", d.headMaxScale, 1.0, 2.0, "", "largest head scale along an axis");
+  s.addDouble(p + "head_stay_weight", d.headStayWeight, 0.0, 10.0, "",
+              "weight of head skin without a scan point staying in place (vs 1 per scan pair)");
   s.addDouble(p + "max_distance", d.maxDistance, 0.001, 0.5, "m",
               "scan hits farther along the normal are refused");
   s.addDouble(p + "max_normal_angle_deg", d.maxNormalAngleDeg, 0.0, 180.0, "deg",
@@ -79,6 +85,9 @@ ConfigSchema refineConfigSchema() {
            "diffusion passes carrying displacement into refused vertices");
   s.addInt(p + "displacement_smoothing", d.displacementSmoothing, 0, 100, "",
            "passes averaging accepted displacements after the last round (denoising)");
+  s.addInt(p + "reland_passes", d.relandPasses, 0, 10, "",
+           "passes landing untangled skin on the scan again after the folds are resolved (0 = off)");
+  s.addDouble(p + "reland_distance", d.relandDistance, 0.0005, 0.1, "m", "largest re-landing move");
   s.addDouble(p + "blended_threshold", d.blendedThreshold, 0.0, 0.1, "m",
               "refused vertices moved more than this are marked blended, else photo");
   return s;
@@ -97,6 +106,11 @@ Result<RefineOptions> refineOptionsFromConfig(const Config& c) {
   o.postureIterations = static_cast<int>(c.getInt(p + "posture_iterations"));
   o.postureMaxDistance = c.getDouble(p + "posture_max_distance");
   o.postureMaxAngleDeg = c.getDouble(p + "posture_max_angle_deg");
+  o.fitHead = c.getBool(p + "fit_head");
+  o.headIterations = static_cast<int>(c.getInt(p + "head_iterations"));
+  o.headMinScale = c.getDouble(p + "head_min_scale");
+  o.headMaxScale = c.getDouble(p + "head_max_scale");
+  o.headStayWeight = c.getDouble(p + "head_stay_weight");
   o.maxDistance = c.getDouble(p + "max_distance");
   o.maxNormalAngleDeg = c.getDouble(p + "max_normal_angle_deg");
   o.minConfidence = c.getDouble(p + "min_confidence");
@@ -112,6 +126,8 @@ Result<RefineOptions> refineOptionsFromConfig(const Config& c) {
   o.blendIterations = static_cast<int>(c.getInt(p + "blend_iterations"));
   o.displacementSmoothing = static_cast<int>(c.getInt(p + "displacement_smoothing"));
   o.blendedThreshold = c.getDouble(p + "blended_threshold");
+  o.relandPasses = static_cast<int>(c.getInt(p + "reland_passes"));
+  o.relandDistance = c.getDouble(p + "reland_distance");
   STATION_TRY(checkRefineOptions(o));
   return o;
 }
@@ -138,8 +154,15 @@ Status checkRefineOptions(const RefineOptions& o) {
     return bad(
         "extremity_min_confidence must be in [0, 1], extremity_max_distance >= 0 and "
         "extremity_max_normal_angle_deg in [0, 180]");
+  if (o.headIterations < 0 || !(o.headMinScale > 0 && o.headMinScale <= 1.0 && o.headMaxScale >= 1.0) ||
+      !(o.headStayWeight >= 0))
+    return bad(
+        "head_iterations must be >= 0, head_min_scale in (0, 1], head_max_scale >= 1 and head_stay_weight >= "
+        "0");
   if (o.projectionRounds < 1) return bad("projection_rounds must be >= 1");
   if (!(o.smoothingWeight > 0 && o.smoothingWeight <= 1)) return bad("smoothing_weight must be in (0, 1]");
+  if (o.relandPasses < 0 || !(o.relandDistance > 0))
+    return bad("reland_passes must be >= 0 and reland_distance > 0 (metres)");
   if (o.smoothingIterations < 0 || o.blendIterations < 0 || o.displacementSmoothing < 0)
     return bad("smoothing_iterations, blend_iterations and displacement_smoothing must be >= 0");
   return ok();
@@ -198,6 +221,15 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIn
   }
   report.postureMs = msSince(t0);
   t0 = std::chrono::steady_clock::now();
+  if (options.fitHead) {
+    STATION_ASSIGN_OR_RETURN(const HeadFitResult head, fitHead(generic, index, options, fitted));
+    report.headTranslation = head.translation;
+    report.headScale = head.scale;
+    report.headRotationDeg = head.rotationDeg;
+    report.iterations += head.iterations;
+  }
+  report.headMs = msSince(t0);
+  t0 = std::chrono::steady_clock::now();
   STATION_ASSIGN_OR_RETURN(const ProjectionResult proj, projectToScan(generic, index, options, fitted));
   report.projectMs = msSince(t0);
   report.iterations += proj.rounds;
@@ -215,6 +247,7 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIn
   report.refusedConfidence = proj.refusedConfidence;
   report.refusedSegment = proj.refusedSegment;
   report.refusedStep = proj.refusedStep;
+  report.relanded = static_cast<std::size_t>(proj.relanded);
   absStats(fitted.scanDistance, report.scanDistanceMean, report.scanDistanceP95);
   if (report.scanShare < 0.5)
     report.warnings.push_back("only " + std::to_string(static_cast<int>(100 * report.scanShare)) +
@@ -235,18 +268,19 @@ std::string refineReportJson(const RefineReport& r) {
                   {"confidence", r.refusedConfidence},
                   {"segment", r.refusedSegment},
                   {"step", r.refusedStep}};
+  j["relanded"] = r.relanded;
   j["scan_distance_m"] = {{"mean", r.scanDistanceMean}, {"p95", r.scanDistanceP95}};
   j["initial_distance_m"] = {{"mean", r.initialDistanceMean}, {"p95", r.initialDistanceP95}};
   j["align"] = {{"scale", r.alignScale},
                 {"translation_m", {r.alignTranslation.x(), r.alignTranslation.y(), r.alignTranslation.z()}},
                 {"rotation_deg", r.alignRotationDeg}};
   j["posture_max_change_deg"] = r.postureMaxChangeDeg;
+  j["head"] = {{"translation_m", {r.headTranslation.x(), r.headTranslation.y(), r.headTranslation.z()}},
+               {"scale", {r.headScale.x(), r.headScale.y(), r.headScale.z()}},
+               {"rotation_deg", r.headRotationDeg}};
   j["iterations"] = r.iterations;
-  j["ms"] = {{"index", r.indexMs},
-             {"align", r.alignMs},
-             {"posture", r.postureMs},
-             {"project", r.projectMs},
-             {"total", r.totalMs}};
+  j["ms"] = {{"index", r.indexMs}, {"align", r.alignMs},     {"posture", r.postureMs},
+             {"head", r.headMs},   {"project", r.projectMs}, {"total", r.totalMs}};
   j["warnings"] = r.warnings;
   return j.dump(2);
 }

@@ -1,8 +1,9 @@
 #pragma once
 // Range refinement of a photo-cloned body (paper §2.2, DESIGN §7.2): align the body to the scan (scale +
 // translation, then rigid point-to-plane ICP), correct the posture (shoulder, elbow, hip, knee and spine
-// rotations fitted to the scan), then move every vertex along its normal to the nearest scan hit in either
-// direction, gated by distance, normal agreement, scan confidence and body segment. Refused vertices keep
+// rotations fitted to the scan), fit the head as a whole (translation, per-axis scale, turn), then move
+// every vertex along its normal to the nearest scan hit in either direction, gated by distance, normal
+// agreement, scan confidence and body segment. Refused vertices keep
 // the photo-cloned shape and receive a displacement diffused smoothly from their accepted neighbours.
 // Feature-superior regions (face features, hands, feet) keep the photo shape unless the scan is reliable.
 
@@ -34,6 +35,15 @@ struct RefineOptions {
   int postureIterations = 3;         // passes over the joint chain
   double postureMaxDistance = 0.08;  // posture correspondences farther than this are ignored (m)
   double postureMaxAngleDeg = 30.0;  // largest correction of one joint in one pass (degrees)
+  // Head fit (after posture): the head translated, scaled per axis and turned onto the scan.
+  // Off by default: in whole sessions the photo clone's head is already within ~1 cm and the scan lacks the
+  // top and back of the head (dark hair), and this fit then slid and squashed it (head p95 4-14 mm without,
+  // 23-33 mm with; tools/bench_chain.py). It helps a start whose head is far off (bench_refine --fit-head).
+  bool fitHead = false;          // fit the head as a whole before projecting
+  int headIterations = 12;       // trimmed point-to-plane rounds
+  double headMinScale = 0.8;     // the head's scale along each of its axes stays within ...
+  double headMaxScale = 1.2;     // ... these bounds
+  double headStayWeight = 0.25;  // weight of "stay" residuals of head skin no scan point is found for
   // Projection gates.
   double maxDistance = 0.04;        // a scan hit farther along the normal than this is refused (m)
   double maxNormalAngleDeg = 60.0;  // refused when the scan normal differs more from the vertex normal
@@ -54,8 +64,14 @@ struct RefineOptions {
   int smoothingIterations = 3;      // Laplacian smoothing passes of the skin between rounds
   double smoothingWeight = 0.5;     // step of each Laplacian pass towards the neighbour mean, (0, 1]
   int blendIterations = 300;        // Gauss-Seidel passes diffusing displacement into refused vertices
-  int displacementSmoothing = 2;    // passes averaging accepted displacements after the last round
+  int displacementSmoothing = 0;    // passes averaging accepted displacements after the last round (0: the
+                                    // averaged vectors leave the scan where the displacement turns, e.g.
+                                    // 7-20 mm on the shoulder tops; the noise it removed was ~1 mm)
   double blendedThreshold = 0.001;  // a refused vertex moved more than this is "blended", else "photo" (m)
+  // After the folds are resolved, skin the untangling moved (and spikes) lands on the scan again along its
+  // normal where that lies this close and folds nothing.
+  int relandPasses = 2;           // re-landing passes (0 = off)
+  double relandDistance = 0.015;  // largest re-landing move (m)
 };
 
 // The refinement keys, under "fitting.refine." (enabled, gates, iterations, smoothing).
@@ -72,6 +88,7 @@ struct RefineReport {
   std::size_t scanVertices = 0, photoVertices = 0, blendedVertices = 0, featureVertices = 0;
   // Refused-hit reasons of the last projection round (vertex counts).
   std::size_t refusedNoHit = 0, refusedNormal = 0, refusedConfidence = 0, refusedSegment = 0, refusedStep = 0;
+  std::size_t relanded = 0;  // vertices landed on the scan again after the folds were resolved
   // |scanDistance| over vertices with a hit after refinement (m).
   double scanDistanceMean = 0, scanDistanceP95 = 0;
   // Before refinement (photo-cloned body after nothing): the same statistic, for the report.
@@ -80,8 +97,11 @@ struct RefineReport {
   Vec3 alignTranslation = Vec3::Zero();  // translation applied by alignment (m)
   double alignRotationDeg = 0;           // rotation angle of the rigid step (degrees)
   double postureMaxChangeDeg = 0;        // largest joint rotation change made by posture correction
+  Vec3 headTranslation = Vec3::Zero();   // head fit: translation of the head centre (m)
+  Vec3 headScale = Vec3::Ones();         // head fit: scale along the skull's x, y, z axes
+  double headRotationDeg = 0;            // head fit: turn of the skull joint (degrees)
   int iterations = 0;                    // ICP + posture + projection rounds run
-  double indexMs = 0, alignMs = 0, postureMs = 0, projectMs = 0, totalMs = 0;  // timings (ms)
+  double indexMs = 0, alignMs = 0, postureMs = 0, headMs = 0, projectMs = 0, totalMs = 0;  // (ms)
   std::vector<std::string> warnings;  // things the operator should know (low coverage, ...)
 };
 

@@ -43,10 +43,28 @@ struct PostureResult {
   double maxChangeDeg = 0;
   int passes = 0;
 };
-// Rotates vl5 (spine), vc4 (neck + head, a few degrees per pass), l/r_shoulder, l/r_elbow, l/r_hip and l/r_knee about their capture centres so the
-// vertices their bone moves (weight >= 0.7) fit the scan (point-to-plane, damped against twist).
+// Rotates vl5 (spine), vc4 (neck + head, a few degrees per pass), l/r_shoulder, l/r_elbow, l/r_hip and
+// l/r_knee about their capture centres so the vertices their bone moves (weight >= 0.7) fit the scan
+// (point-to-plane, damped against twist).
 Result<PostureResult> correctPosture(const body::GenericBody& generic, const ScanIndex& scan,
                                      const RefineOptions& options, avatar::FittedBody& fitted);
+
+// What the head fit changed.
+struct HeadFitResult {
+  Vec3 translation = Vec3::Zero();  // total translation of the head centre (capture frame, m)
+  Vec3 scale = Vec3::Ones();        // total scale along the skull's x (left), y (up), z (forward) axes
+  double rotationDeg = 0;           // sum of the per-iteration turns of the skull joint (degrees)
+  int iterations = 0;
+  std::size_t correspondences = 0;  // trimmed pairs of the last iteration
+  double meanDistanceBefore = 0;    // mean trimmed pair distance in the first / last iteration (m)
+  double meanDistanceAfter = 0;
+};
+// Fits the head (vertices the skull joint dominates) to the scan as a whole: translation, scale along the
+// skull's axes about the head centre and a turn of the skull joint, by trimmed point-to-plane least squares
+// on closest scan points with agreeing normals. Neck vertices follow by their skull weight. Changes the
+// rest shape (head scale, skull joint centre), and the skull rotation of the pose.
+Result<HeadFitResult> fitHead(const body::GenericBody& generic, const ScanIndex& scan,
+                              const RefineOptions& options, avatar::FittedBody& fitted);
 
 // Rotates joint `joint` by the world rotation `delta` about its capture centre (children follow).
 Status rotateJointWorld(avatar::FittedBody& fitted, int joint, const Eigen::Matrix3d& delta);
@@ -56,11 +74,13 @@ struct ProjectionResult {
   std::size_t accepted = 0, refusedNoHit = 0, refusedNormal = 0, refusedConfidence = 0, refusedSegment = 0,
               refusedStep = 0, refusedFeature = 0;
   std::size_t scan = 0, photo = 0, blended = 0, feature = 0;  // final provenance counts
+  int relanded = 0;  // vertices landed on the scan again after the folds were resolved
   int rounds = 0;
 };
 // Projects the capture skin onto the scan along vertex normals (both directions), smooths between
-// rounds, diffuses displacement into refused vertices, sets provenance and scanDistance, and stores the
-// result as restPositions (exact inverse skinning).
+// rounds, diffuses displacement into refused vertices, resolves folds (untangling, then the photo shape as
+// the last resort), lands the untangled skin on the scan again where that folds nothing, sets provenance
+// and scanDistance, and stores the result as restPositions (exact inverse skinning).
 Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const ScanIndex& scan,
                                        const RefineOptions& options, avatar::FittedBody& fitted);
 

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "core/log.h"
 #include "core/meshio/mesh_io.h"
 #include "core/parallel.h"
 #include "core/raycast/ray_caster.h"
@@ -324,7 +325,8 @@ Result<json> salsaCheck(const body::GenericBody& g, const avatar::FittedBody& f,
   const animation::SkinBinding fb{f.restPositions, {}, infl, f.restJointCentres};
   const animation::SkinBinding gbind{g.skin.positions, {}, infl, g.jointCentres};
   const animation::Skeleton gskel = animation::hanimSkeleton();
-  std::size_t frames = 0, worst = 0, flippedFrames = 0;
+  std::size_t frames = 0, worst = 0, flippedFrames = 0, worstFrame = 0;
+  json worstBySegment = json::object();  // flipped triangles of the worst frame, by segment
   std::vector<Eigen::Isometry3d> world;
   animation::SkinnedVertices sa, sg;
   for (std::size_t i = 0; i < rt.motion.frameCount; i += step) {
@@ -342,12 +344,24 @@ Result<json> salsaCheck(const body::GenericBody& g, const avatar::FittedBody& f,
     mg.positions = sg.positions;
     mg.triangles = g.skin.triangles;
     const std::size_t flipped = flippedAgainst(ma, mg);
+    if (flipped > worst) {
+      worstFrame = i;
+      worstBySegment = json::object();
+      for (std::size_t t = 0; t < ma.triangles.size(); ++t)
+        if (triangleNormal(ma, t).dot(triangleNormal(mg, t)) < 0) {
+          const std::string seg(hanim::joints()[g.triangleSegment[t]].segment);
+          worstBySegment[seg] = worstBySegment.value(seg, 0) + 1;
+        }
+    }
     worst = std::max(worst, flipped);
     if (flipped > 0) ++flippedFrames;
     ++frames;
   }
-  return json{
-      {"frames_checked", frames}, {"frames_with_flips", flippedFrames}, {"max_flipped_triangles", worst}};
+  return json{{"frames_checked", frames},
+              {"frames_with_flips", flippedFrames},
+              {"max_flipped_triangles", worst},
+              {"worst_frame", worstFrame},
+              {"worst_frame_by_segment", worstBySegment}};
 }
 
 Result<Image<std::uint8_t>> preview(const Mesh& mesh) {
@@ -356,6 +370,13 @@ Result<Image<std::uint8_t>> preview(const Mesh& mesh) {
   o.tileWidth = 200;
   o.tileHeight = 300;
   return renderPreview(mesh, caster, o);
+}
+
+// The refinement options of every case: the product's defaults, unless --fit-head asks for the head fit
+// (off by default: see docs/refine/README.md; the stand-in's head starts 25-40 mm off, a photo clone's not).
+refine::RefineOptions& benchRefineOptions() {
+  static refine::RefineOptions options;
+  return options;
 }
 
 Rgb8 heat(double mm) {
@@ -415,7 +436,7 @@ Result<json> fitAndEvaluate(const body::GenericBody& g, const Mesh& truth,
   STATION_ASSIGN_OR_RETURN(const refine::ScanIndex scanIndex,
                            refine::buildScanIndex(scan.mesh, scan.confidence));
   STATION_ASSIGN_OR_RETURN(const refine::RefineReport rr,
-                           refine::refineToScan(g, scanIndex, refine::RefineOptions{}, fitted));
+                           refine::refineToScan(g, scanIndex, benchRefineOptions(), fitted));
   const double refineMs = msSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
   {
@@ -448,15 +469,23 @@ Result<json> fitAndEvaluate(const body::GenericBody& g, const Mesh& truth,
     std::vector<ClosestPoint> cp(pts.size());
     truthCaster.closestPoints(pts, 1.0f, cp);
     std::map<std::string, std::vector<double>> bySegment;
+    // Observed surface-superior vertices farther than 6 mm from the truth (the observed p95 target), by
+    // segment: where the observed p95 comes from.
+    std::map<std::string, std::size_t> farObserved;
     for (std::size_t v = 0; v < cp.size(); ++v) {
       const int seg = g.grid[v].segment;
       if (!cp[v].found() || seg < 0) continue;
-      bySegment[std::string(hanim::joints()[seg].segment)].push_back(cp[v].distance);
+      const std::string name(hanim::joints()[seg].segment);
+      bySegment[name].push_back(cp[v].distance);
+      if (cp[v].distance > 0.006 && !body::isFeatureSuperior(g.regions[v]) &&
+          (observed == nullptr || (*observed)[cp[v].triangle]))
+        ++farObserved[name];
     }
     json segments = json::object();
     for (auto& [name, d] : bySegment)
       segments[name] = 1e3 * stats(d).p95;
     j["avatar_to_truth_p95_mm_by_segment"] = segments;
+    j["observed_over_6mm_by_segment"] = farObserved;
   }
   j["avatar_to_truth"] = {{"all", statsJson(stats(a))},
                           {"observed_surface", statsJson(stats(o))},
@@ -484,20 +513,31 @@ Result<json> fitAndEvaluate(const body::GenericBody& g, const Mesh& truth,
     ac.closestPoints(pts, 1.0f, cp);
     std::vector<double> d, dSeen;
     std::map<std::string, std::size_t> farBySegment;  // truth points > 8 mm from the avatar, by its segment
+    std::map<std::string, std::size_t> farUnseenBySegment;  // the same, truth points no head sees
+    // Each truth vertex belongs to the segment of its nearest avatar point.
+    std::map<std::string, std::vector<double>> bySegment;
     std::size_t farSeen = 0, farUnseen = 0;
     for (std::size_t i = 0; i < cp.size(); ++i) {
       const ClosestPoint& c = cp[i];
       if (!c.found()) continue;
       d.push_back(c.distance);
       if (ptSeen[i]) dSeen.push_back(c.distance);
+      const std::string seg(hanim::joints()[g.triangleSegment[c.triangle]].segment);
+      bySegment[seg].push_back(c.distance);
       if (c.distance > 0.008) {
-        ++farBySegment[std::string(hanim::joints()[g.triangleSegment[c.triangle]].segment)];
+        ++farBySegment[seg];
+        if (!ptSeen[i]) ++farUnseenBySegment[seg];
         ++(ptSeen[i] ? farSeen : farUnseen);
       }
     }
+    json segments = json::object();
+    for (auto& [name, ds] : bySegment)
+      segments[name] = 1e3 * stats(ds).p95;
     j["truth_to_avatar"] = statsJson(stats(d));
     j["truth_to_avatar_seen"] = statsJson(stats(dSeen));
+    j["truth_to_avatar_p95_mm_by_segment"] = segments;
     j["truth_to_avatar_far_by_segment"] = farBySegment;
+    j["truth_to_avatar_far_unseen_by_segment"] = farUnseenBySegment;
     j["truth_to_avatar_far"] = {{"seen", farSeen}, {"unseen", farUnseen}};
     // Area-weighted: triangle centroids, p95 of the distance weighted by triangle area (the vertex figure
     // above over-weights the densely meshed face and hands of the MakeHuman body).
@@ -577,6 +617,14 @@ Result<json> fitAndEvaluate(const body::GenericBody& g, const Mesh& truth,
       mj[ma.key] = {{"iso", ma.isoName}, {"avatar_m", ma.value}};
   }
   j["measurements"] = mj;
+  {
+    // Where stature (bounding-box height) comes from: the avatar's and the truth's top and bottom.
+    const Eigen::AlignedBox3d ab = boundingBox(am), tb = boundingBox(truth);
+    j["height_extent_m"] = {{"avatar_top", ab.max().y()},
+                            {"avatar_bottom", ab.min().y()},
+                            {"truth_top", tb.max().y()},
+                            {"truth_bottom", tb.min().y()}};
+  }
   if (docs != nullptr) {
     fs::create_directories(*docs);
     Mesh sm = scan.mesh;
@@ -668,10 +716,16 @@ int main(int argc, char** argv) {
       args.external = false;
     else if (a == "--no-salsa")
       args.salsa = false;
+    else if (a == "--fit-head")
+      benchRefineOptions().fitHead = true;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
     }
+  }
+  if (const Status st = setupLogging({}); !st) {  // level from $STATION_LOG (default info)
+    std::fprintf(stderr, "%s\n", st.error().toString().c_str());
+    return 2;
   }
   const auto dataDir = station::testing::sharedDataDir();
   if (!dataDir) {
@@ -791,7 +845,7 @@ int main(int argc, char** argv) {
     avatar::FittedBody f = *timingStart;
     const auto t0 = std::chrono::steady_clock::now();
     auto index = refine::buildScanIndex(big.mesh, big.confidence);
-    auto rr = index ? refine::refineToScan(g, *index, refine::RefineOptions{}, f)
+    auto rr = index ? refine::refineToScan(g, *index, benchRefineOptions(), f)
                     : Result<refine::RefineReport>(index.error());
     const double refineMs = msSince(t0);
     const auto t1 = std::chrono::steady_clock::now();

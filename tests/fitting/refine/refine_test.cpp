@@ -87,6 +87,7 @@ RefineOptions projectionOnly() {
   o.similarityIterations = 0;
   o.rigidIterations = 0;
   o.correctPosture = false;
+  o.fitHead = false;
   return o;
 }
 
@@ -375,6 +376,57 @@ TEST(Refine, PostureCorrectionBringsTheHeadBack) {
   EXPECT_TRUE(reported);
 }
 
+TEST(Refine, HeadFitMovesAndScalesTheHead) {
+  // The stand-in's head 10 % too small, 2 cm forward and 1 cm low (rest shape, skull joint with it): the
+  // head fit brings it back onto the scan (the generic body) before projection.
+  auto scan = buildScanIndex(genericScan(0.0), {});
+  ASSERT_TRUE(scan) << scan.error().toString();
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  const int skull = *hanim::jointIndex("skullbase");
+  std::vector<std::uint32_t> head;
+  Vec3 c = Vec3::Zero();
+  for (std::size_t v = 0; v < generic().weights.size(); ++v) {
+    const body::SkinWeights& w = generic().weights[v];
+    if (w.joints[0] == skull && w.weights[0] >= 0.999f) {
+      head.push_back(static_cast<std::uint32_t>(v));
+      c += fitted.restPositions[v];
+    }
+  }
+  ASSERT_GT(head.size(), 300u);
+  c /= static_cast<double>(head.size());
+  const Vec3 shift(0.0, -0.01, 0.02);
+  auto move = [&](const Vec3& p) -> Vec3 { return c + 0.9 * (p - c) + shift; };
+  for (std::size_t v = 0; v < generic().weights.size(); ++v) {
+    double w = 0;
+    for (int k = 0; k < body::kMaxInfluences; ++k)
+      if (generic().weights[v].joints[k] == skull) w += generic().weights[v].weights[k];
+    fitted.restPositions[v] += w * (move(fitted.restPositions[v]) - fitted.restPositions[v]);
+  }
+  fitted.restJointCentres[skull] = move(fitted.restJointCentres[skull]);
+  auto headDistance = [&] {
+    auto pos = avatar::capturePositions(generic(), fitted);
+    EXPECT_TRUE(pos);
+    double worst = 0;
+    for (std::uint32_t v : head)
+      worst = std::max(worst, ((*pos)[v] - generic().skin.positions[v]).norm());
+    return worst;
+  };
+  ASSERT_GT(headDistance(), 0.025);
+  auto result = fitHead(generic(), *scan, RefineOptions{}, fitted);
+  ASSERT_TRUE(result) << result.error().toString();
+  EXPECT_LT(headDistance(), 0.003) << "after " << result->iterations << " iterations";
+  for (int e = 0; e < 3; ++e)
+    EXPECT_NEAR(result->scale[e], 1.0 / 0.9, 0.02) << "axis " << e << ": " << result->scale.transpose();
+  // The head centre went back (about the 2 cm forward; the height trades against the scale of the open
+  // head bottom).
+  EXPECT_NEAR(result->translation.z(), -shift.z(), 0.004) << result->translation.transpose();
+  EXPECT_LT(result->rotationDeg, 3.0);  // sum of the per-iteration turns (none was applied)
+  EXPECT_GT(result->correspondences, 300u);
+  EXPECT_LT(result->meanDistanceAfter, 0.2 * result->meanDistanceBefore);
+  // The rest of the body did not move.
+  EXPECT_LT(meanDistanceTo(fitted, generic().skin, true), 0.002);
+}
+
 TEST(Refine, ExtremityOptionsAreChecked) {
   RefineOptions o;
   o.extremityMinConfidence = 1.5;
@@ -413,6 +465,27 @@ TEST(Refine, ConfigRoundTrip) {
   EXPECT_FALSE(options->enabled);
   EXPECT_EQ(options->projectionRounds, RefineOptions{}.projectionRounds);
   EXPECT_FALSE(Config::parse("fitting:\n  refine:\n    max_distance: -2\n", "test", schema));
+  // The head fit and re-landing keys.
+  auto head = Config::parse(
+      "fitting:\n  refine:\n    fit_head: true\n    head_iterations: 5\n    head_min_scale: 0.9\n"
+      "    head_max_scale: 1.1\n    head_stay_weight: 0.5\n    reland_passes: 0\n    reland_distance: 0.01\n",
+      "test", schema);
+  ASSERT_TRUE(head) << head.error().toString();
+  auto ho = refineOptionsFromConfig(*head);
+  ASSERT_TRUE(ho) << ho.error().toString();
+  EXPECT_TRUE(ho->fitHead);
+  EXPECT_EQ(ho->headIterations, 5);
+  EXPECT_DOUBLE_EQ(ho->headMinScale, 0.9);
+  EXPECT_DOUBLE_EQ(ho->headMaxScale, 1.1);
+  EXPECT_DOUBLE_EQ(ho->headStayWeight, 0.5);
+  EXPECT_EQ(ho->relandPasses, 0);
+  EXPECT_DOUBLE_EQ(ho->relandDistance, 0.01);
+  RefineOptions bad;
+  bad.headMinScale = 1.2;
+  EXPECT_FALSE(checkRefineOptions(bad));
+  bad = RefineOptions{};
+  bad.relandDistance = 0;
+  EXPECT_FALSE(checkRefineOptions(bad));
 }
 
 }  // namespace
