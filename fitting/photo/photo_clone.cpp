@@ -11,6 +11,7 @@
 #include "core/log.h"
 #include "core/parallel.h"
 #include "fitting/hanim/hanim.h"
+#include "fitting/photo/head_fit.h"
 #include "fitting/photo/plane_features.h"
 #include "fitting/photo/posture.h"
 #include "fitting/photo/shape_fit.h"
@@ -20,13 +21,6 @@
 
 namespace station::photo {
 namespace {
-
-// Triangles of the skin whose normal turned by more than 90 degrees between two shapes.
-std::size_t turnedTriangles(const body::GenericBody& generic, const std::vector<Vec3>& before,
-                            const std::vector<Vec3>& after) {
-  const std::vector<std::uint8_t> turned = station::turnedTriangles(generic.skin.triangles, before, after);
-  return static_cast<std::size_t>(std::count(turned.begin(), turned.end(), 1));
-}
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) {
@@ -92,7 +86,21 @@ const int kTrunk[] = {1, 14, 15, 16, 17, 18, 19, 20, 21};
 const int kLegs[] = {2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13};
 // Arms are fitted in the front view only: in the side views they lie over the torso.
 const int kArms[] = {25, 26, 49, 50};
-const int kHead[] = {22};
+
+// 1 for the skin vertices of the arms and hands (shoulder segment down to the fingertips): the parts that
+// lie over the torso in the side views and beside the thighs in the front view.
+std::vector<std::uint8_t> armVertices(const body::GenericBody& generic) {
+  std::vector<std::uint8_t> arm(generic.grid.size(), 0);
+  for (std::size_t v = 0; v < arm.size(); ++v) {
+    const int segment = generic.grid[v].segment;
+    if (segment < 0) continue;
+    int j = segment;  // an arm vertex has the shoulder among its ancestors
+    while (j >= 0 && hanim::joints()[j].name != "l_shoulder" && hanim::joints()[j].name != "r_shoulder")
+      j = generic.jointParents[j];
+    arm[v] = j >= 0;
+  }
+  return arm;
+}
 
 }  // namespace
 
@@ -256,39 +264,74 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
   // The torso in the side views: hands held forward and the arms lie next to it, so a nearer bound.
   FitView leftTrunk = left, rightTrunk = right;
   leftTrunk.occlusionFactor = rightTrunk.occlusionFactor = std::min(options.occlusionFactor, 1.5);
-  fitContours(generic, kTrunk, front, leftTrunk, rightTrunk, options, capture);
-  // The head alone, kept only where its contour fit turns no triangle over (hair and ears make its
-  // silhouette edges cross the contours: the fit then stripes the face).
-  const std::vector<Vec3> beforeHead = capture;
-  fitContours(generic, kHead, front, leftTrunk, rightTrunk, options, capture);
-  if (const std::size_t turned = turnedTriangles(generic, beforeHead, capture); turned > 0) {
-    capture = beforeHead;
-    result.warnings.push_back("body views: fitting the head to them turned " + std::to_string(turned) +
-                              " triangles over; the head keeps its rough-fit shape");
-  }
+  // Above the armpits the front silhouette's outer edge is the upper arm's: the torso keeps its rough-fit
+  // width there (set from the acromia) instead of being stretched out to the arms (a cape at the shoulders).
+  FitView frontTrunk = front;
+  if (const PlaneFeature* la = findFeature(pF, "l_armpit"), *ra = findFeature(pF, "r_armpit"); la && ra)
+    frontTrunk.maxContourHeight = std::min(la->hy.y(), ra->hy.y());
+  // Arms and hands over the torso (side views) or beside it (front view) do not make the torso's edge.
+  const std::vector<std::uint8_t> arms = armVertices(generic);
+  frontTrunk.occluders = leftTrunk.occluders = rightTrunk.occluders = &arms;
+  fitContours(generic, kTrunk, frontTrunk, leftTrunk, rightTrunk, options, capture);
+  // The head is not contour-fitted (hair and ears make its silhouette edges cross the contours: that fit
+  // striped the face); it gets the smooth head fit below.
   PhotoOptions legOptions = options;
   legOptions.occlusionFactor = std::max(options.occlusionFactor, 2.2);
-  fitContours(generic, kLegs, front, left, right, legOptions, capture);
+  FitView frontLegs = front;
+  frontLegs.occluders = &arms;  // hands beside the thighs
+  fitContours(generic, kLegs, frontLegs, left, right, legOptions, capture);
   fitContours(generic, kArms, front, FitView{}, FitView{}, options, capture);
   logger("photo")->debug("fine fit: y range {:.3f} .. {:.3f}", yRange(capture).first, yRange(capture).second);
   result.timings.shape = msSince(t2);
-  // 5. Face: the head contours again with the face cameras (higher resolution), profile features.
+  // 5. Face and head: a smooth deformation of the neck and head to the face views' features and
+  // silhouettes (the body views when the face views are missing or unusable).
   const auto t3 = Clock::now();
-  if (options.fitFace && sil.count("face_front") && sil.count("face_side")) {
-    const FitView ff{&byName["face_front"]->camera, &sil["face_front"].mask};
-    const FitView fs{&byName["face_side"]->camera, &sil["face_side"].mask};
-    PhotoOptions faceOptions = options;
-    faceOptions.occlusionFactor =
-        std::min(options.occlusionFactor, 1.45);  // hair, ears and shoulders are near
-    const std::vector<Vec3> beforeFace = capture;
-    fitContours(generic, kHead, ff, fs, fs, faceOptions, capture);
-    // The face views see the head from 1.2 m; where their contour fit turns triangles over (hair, ears and
-    // the jaw crossing contours), the head keeps the body views' shape.
-    if (const std::size_t turned = turnedTriangles(generic, beforeFace, capture); turned > 0) {
-      capture = beforeFace;
-      result.warnings.push_back("face views: fitting the head to them turned " + std::to_string(turned) +
-                                " triangles over; the head keeps the shape fitted to the body views");
+  const bool faceViews = sil.count("face_front") && sil.count("face_side");
+  bool profileMerged = false;  // face_side profile features already in result.features
+  if (options.fitFace) {
+    const PlaneFeature *nl = findFeature(pF, "neck_l"), *nr = findFeature(pF, "neck_r");
+    const double neckY = nl && nr ? 0.5 * (nl->hy.y() + nr->hy.y()) : (nl ? nl->hy.y() : 1.5);
+    HeadViews hv;
+    std::string viewsUsed;
+    const HeadView bodyFront{&frontCam, &sil["front"].mask}, bodySide{&sideCam, &sil[sideName].mask};
+    if (faceViews) {
+      hv = {{&byName["face_front"]->camera, &sil["face_front"].mask},
+            {&byName["face_side"]->camera, &sil["face_side"].mask},
+            bodyFront,
+            bodySide};
+      viewsUsed = "face views";
+    } else {
+      hv = {bodyFront, bodySide, {}, {}};
+      viewsUsed = "body views";
     }
+    // The face_side profile features go to features.json as the head fit finds them on its plane, and an
+    // operator's face_side points replace them before the fit.
+    ProfileMerge merge;
+    if (faceViews) {
+      merge = [&](const PlaneMask& plane, const std::vector<PlaneFeature>& detected) {
+        profileMerged = true;
+        return mergeView("face_side", byName["face_side"]->camera, plane, detected, operatorFeatures,
+                         result.features);
+      };
+    }
+    const HeadFitReport head = fitHead(generic, hv, neckY, HeadFitOptions{}, capture, merge);
+    logger("photo")->debug(
+        "head fit ({}): {} feature + {} silhouette constraints, scale {:.3f} (refinement {:.3f}), {} turned "
+        "at "
+        "full, max move {:.1f} mm",
+        viewsUsed, head.featureConstraints, head.silhouetteConstraints, head.minScale, head.refineScale,
+        head.turnedAtFull, 1000.0 * head.maxMoveMetres);
+    for (const std::string& note : head.notes)
+      logger("photo")->debug("head fit: {}", note);
+    if (head.minScale < 0.5) {
+      result.warnings.push_back(
+          viewsUsed + ": the head fit had to be scaled down to " +
+          std::to_string(static_cast<int>(std::lround(100.0 * head.minScale))) +
+          "% so no triangle turns over (" + std::to_string(head.turnedAtFull) +
+          " would have); check the head in the photos (hair, hat, hands near the face)");
+    }
+  }
+  if (faceViews && !profileMerged) {
     const CameraModel& fsCam = byName["face_side"]->camera;
     const PlaneMask profile = resampleMask(sil["face_side"].mask, fsCam, 2, 0.0, -0.25, 0.3, 1.2, 2.1, 0.001);
     const PlaneFeature* neck = findFeature(pF, "neck_l");

@@ -41,8 +41,9 @@ struct PhotoOptions {
   double occlusionFactor = 2.2;  // an edge this much beyond the contour = another body part (legs: >= 2.2)
   int textureSize = 512;         // atlas width and height, texels
   double minViewCosine = 0.15;   // a texel takes colour from a view only above this viewing cosine
-  bool fitFace = true;           // refine the head contours with the face views when present
-  bool texture = true;           // build the texture atlas
+  bool fitFace = true;  // fit the head to the face views (the body views when those are missing); false: the
+                        // head keeps the rough fit's shape
+  bool texture = true;  // build the texture atlas
 };
 
 // Every photo-cloning key ("fitting.photo.*") with defaults, ranges and one-line docs.

@@ -29,7 +29,8 @@ ConfigSchema photoConfigSchema() {
   s.addInt("fitting.photo.texture_size", d.textureSize, 16, 8192, "texels", "texture atlas width and height");
   s.addDouble("fitting.photo.min_view_cosine", d.minViewCosine, 0, 1, "",
               "a texel takes colour from a view only above this viewing cosine");
-  s.addBool("fitting.photo.fit_face", d.fitFace, "refine the head with the face views when present");
+  s.addBool("fitting.photo.fit_face", d.fitFace,
+            "fit the head to the face views (else the body views); false keeps the rough fit's head");
   s.addBool("fitting.photo.texture", d.texture, "build the texture atlas from the photos");
   return s;
 }

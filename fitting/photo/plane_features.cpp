@@ -634,6 +634,17 @@ std::vector<PlaneFeature> detectProfileFeatures(const PlaneMask& m, double neckY
     }
   }
   if (fore > 0) add("forehead", fc, fore, 0.5);
+  // Top of the head: the middle of the top row; back of the head: the rearmost row from the nose up.
+  add("top_of_head", 0.5 * (rows[top].front().a + rows[top].back().b), top, 0.5);
+  int back = -1;
+  double bc = 1e18;
+  for (int r = nose; r <= top - cm; ++r) {
+    if (!rows[r].empty() && rows[r].front().a < bc) {
+      bc = rows[r].front().a;
+      back = r;
+    }
+  }
+  if (back >= 0) add("back_of_head", bc, back, 0.5);
   return out;
 }
 

@@ -65,7 +65,8 @@ std::vector<PlaneFeature> detectFrontFeatures(const PlaneMask& mask);
 // back, belly, buttock, heel, toe_tip, hand_front (most forward point at the hands' height). Heights of the
 // front features guide the search bands.
 std::vector<PlaneFeature> detectSideFeatures(const PlaneMask& mask, const std::vector<PlaneFeature>& front);
-// Face profile features on the face_side view (h = z): forehead, nose_tip, lips, chin, neck_front.
+// Face profile features on the face_side view (h = z): forehead, nose_tip, lips, chin, neck_front,
+// top_of_head (middle of the top row) and back_of_head (rearmost point from the nose's height up).
 std::vector<PlaneFeature> detectProfileFeatures(const PlaneMask& mask, double neckY);
 
 // The feature with this name, or nullptr.

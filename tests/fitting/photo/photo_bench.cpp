@@ -11,7 +11,7 @@
 // legs apart) to a_pose and arms_out, or a comma list of pose names; $STATION_PHOTO_BENCH_DIFF=1 writes
 // silhouette difference PNGs (red: photo only, green: avatar only). Columns sil_ms (the silhouette
 // extraction alone, the stage's floor) and time_ms (the whole stage) are printed side by side.
-// Usage: photo_bench [body,...]   (default: all six presets)
+// Usage: photo_bench [body,...]   (default: all six presets; "builtin" = the sim's procedural visitor)
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -141,15 +141,18 @@ int run(int argc, char** argv) {
   std::filesystem::create_directories(outDir);
   const body::GenericBody& generic = body::buildGenericBody();
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
-  std::printf("%-18s %-14s %7s %7s %9s %9s %9s %8s %7s %6s %6s  %s\n", "body", "pose", "IoU_f", "IoU_s",
-              "joint_mm", "surf_mm", "surf95_mm", "time_ms", "sil_ms", "abd_e", "flx_e", "warnings");
+  std::printf("%-18s %-14s %7s %7s %9s %9s %9s %8s %7s %6s %6s %7s %7s %7s %7s %7s  %s\n", "body", "pose",
+              "IoU_f", "IoU_s", "joint_mm", "surf_mm", "surf95_mm", "time_ms", "sil_ms", "abd_e", "flx_e",
+              "head_mm", "head95", "neck_mm", "IoU_ff", "IoU_fs", "warnings");
   for (const std::string& bodyName : bodies) {
     for (const PoseCase& pose : poses()) {
+      if (bodyName == "builtin" && pose.name != "a_pose") continue;  // the builtin visitor has one pose
       sim::SimOptions o;
-      o.body.source = sim::BodySource::kMakeHuman;
+      // "builtin": the simulated booth's procedural visitor (the demo's), in its own A-pose only.
+      o.body.source = bodyName == "builtin" ? sim::BodySource::kBuiltin : sim::BodySource::kMakeHuman;
       o.body.makehumanDir = skel->parent_path();
       o.body.makehumanPreset = bodyName;
-      o.body.pose = pose.rotations;
+      if (bodyName != "builtin") o.body.pose = pose.rotations;
       o.rig.preset = sim::RigPreset::kNone;
       o.rig.extraHeads.push_back(sim::makeHead("probe", {0, 1, 2.5}, {0, 1, 0}, 64, 48, 58, 0.4, 4.0));
       // The default framing (3 m, 1.75 m) cuts the near foot of wide-stanced bodies in the side views and
@@ -167,14 +170,20 @@ int run(int argc, char** argv) {
         summary.push_back(j);
         continue;
       }
-      const auto views = viewsOf(**booth);
+      auto views = viewsOf(**booth);
+      // STATION_PHOTO_BENCH_NO_FACE=1: without the face views (the head is fitted to the body views).
+      if (std::getenv("STATION_PHOTO_BENCH_NO_FACE"))
+        std::erase_if(views, [](const photo::PhotoView& v) { return v.name.rfind("face_", 0) == 0; });
       std::vector<double> times;
       Result<photo::PhotoCloneResult> result = Error(ErrorCode::kInternal, "not run");
       const char* runsEnv = std::getenv("STATION_PHOTO_BENCH_RUNS");
       const int runs = std::max(1, runsEnv ? std::atoi(runsEnv) : 3);
       for (int k = 0; k < runs; ++k) {
         const auto t0 = std::chrono::steady_clock::now();
-        result = photo::photoClone(generic, views, photo::PhotoOptions{});
+        photo::PhotoOptions cloneOptions;
+        if (const char* ff = std::getenv("STATION_PHOTO_BENCH_FIT_FACE"))
+          cloneOptions.fitFace = std::string(ff) != "0";
+        result = photo::photoClone(generic, views, cloneOptions);
         times.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         if (!result) break;
@@ -197,7 +206,8 @@ int run(int argc, char** argv) {
           if (photo::canonicalViewName(v.name) != s.view) continue;
           const ImageGray8 fittedMask = photo::meshSilhouette(*mesh, v.camera);
           iou[s.view] = photo::maskIoU(fittedMask, s.mask);
-          if (std::getenv("STATION_PHOTO_BENCH_DIFF") && (s.view == "front" || s.view == "left")) {
+          if (std::getenv("STATION_PHOTO_BENCH_DIFF") &&
+              (s.view == "front" || s.view == "left" || s.view == "face_front" || s.view == "face_side")) {
             // Red: photo silhouette only, green: avatar only, grey: both.
             ImageRgb8 diff(s.mask.width(), s.mask.height(), 3, 0);
             for (int y = 0; y < diff.height(); ++y)
@@ -259,8 +269,8 @@ int run(int argc, char** argv) {
       auto regionOf = [](int joint) -> const char* {
         if ((joint >= 5 && joint <= 7) || (joint >= 11 && joint <= 13)) return "feet";
         if ((joint >= 2 && joint <= 4) || (joint >= 8 && joint <= 10)) return "legs";
-        if (joint >= 20 && joint <= 24) return "head_neck";
-        if ((joint >= 27 && joint <= 48) || joint >= 51) return "hands";
+        if (joint >= 20 && joint <= 22) return "head_neck";  // c4, c2, skull (clavicles, scapulae: torso)
+        if ((joint >= 27 && joint <= 46) || joint >= 51) return "hands";  // 47, 48: right clavicle, scapula
         if (joint == 25 || joint == 26 || joint == 49 || joint == 50) return "arms";
         return "torso";
       };
@@ -276,6 +286,21 @@ int run(int argc, char** argv) {
       nlohmann::ordered_json regionMm = nlohmann::ordered_json::object();
       for (const auto& [name, acc] : regions)
         regionMm[name] = std::round(10000.0 * acc.first / std::max(1, acc.second)) / 10.0;
+      // The head fit's own regions: the skull segment (head) and c4 + c2 (neck), mean and p95.
+      auto segmentStats = [&](std::initializer_list<int> segs) {
+        std::vector<double> e;
+        for (int seg : segs)
+          for (std::uint32_t v : generic.segments[seg].vertices)
+            if (cps[v].found()) e.push_back(cps[v].distance);
+        std::sort(e.begin(), e.end());
+        double m = 0;
+        for (double x : e)
+          m += x;
+        m /= std::max<std::size_t>(1, e.size());
+        const double q = e.empty() ? 0.0 : e[static_cast<std::size_t>(0.95 * (e.size() - 1))];
+        return std::pair<double, double>(1000.0 * m, 1000.0 * q);
+      };
+      const auto headStats = segmentStats({22}), neckStats = segmentStats({20, 21});
       std::sort(d.begin(), d.end());
       double mean = 0;
       for (double x : d)
@@ -292,6 +317,10 @@ int run(int argc, char** argv) {
       j["surface_mean_mm"] = mean * 1000.0;
       j["surface_p95_mm"] = p95 * 1000.0;
       j["surface_region_mean_mm"] = regionMm;
+      j["head_mean_mm"] = headStats.first;
+      j["head_p95_mm"] = headStats.second;
+      j["neck_mean_mm"] = neckStats.first;
+      j["neck_p95_mm"] = neckStats.second;
       j["time_ms_median"] = timeMs;
       j["runs"] = runs;
       j["timings_ms"] = {{"silhouettes", result->timings.silhouettes},
@@ -338,10 +367,40 @@ int run(int argc, char** argv) {
           (void)writePng(outDir / (stem + ".png"), sideBySide(crop, *preview));
         }
       }
-      std::printf("%-18s %-14s %7.4f %7.4f %9.1f %9.1f %9.1f %8.0f %7.0f %6.1f %6.1f  %zu\n",
-                  bodyName.c_str(), pose.name.c_str(), iou["front"], iou["left"], jointMean * 1000.0,
-                  mean * 1000.0, p95 * 1000.0, timeMs, result->timings.silhouettes, worstAbd, worstFlex,
-                  result->warnings.size());
+      if (std::getenv("STATION_PHOTO_BENCH_HEAD")) {
+        // Head close-ups, 2 x 2: face_front photo | avatar (textured) from face_front, then face_side.
+        ImageRgb8 strip;
+        if (caster) {
+          for (const photo::PhotoView& v : views) {
+            if (v.name != "face_front" && v.name != "face_side") continue;
+            RenderOptions ro;
+            if (std::string(std::getenv("STATION_PHOTO_BENCH_HEAD")) != "plain")
+              ro.texture = &result->texture;
+            auto shot = renderRgb(textured, *caster, v.camera, ro);
+            if (!shot) continue;
+            const ImageRgb8 row = sideBySide(resizeToHeight(v.image, 0, v.image.width(), 480),
+                                             resizeToHeight(*shot, 0, shot->width(), 480));
+            if (strip.empty()) {
+              strip = row;
+              continue;
+            }
+            ImageRgb8 both(row.width(), strip.height() + row.height(), 3, 255);
+            for (int y = 0; y < both.height(); ++y)
+              for (int x = 0; x < both.width(); ++x)
+                for (int c = 0; c < 3; ++c)
+                  both.at(x, y, c) =
+                      y < strip.height() ? strip.at(x, y, c) : row.at(x, y - strip.height(), c);
+            strip = both;
+          }
+        }
+        if (!strip.empty()) (void)writePng(outDir / ("head_" + stem + ".png"), strip);
+      }
+      std::printf(
+          "%-18s %-14s %7.4f %7.4f %9.1f %9.1f %9.1f %8.0f %7.0f %6.1f %6.1f %7.1f %7.1f %7.1f %7.4f %7.4f  "
+          "%zu\n",
+          bodyName.c_str(), pose.name.c_str(), iou["front"], iou["left"], jointMean * 1000.0, mean * 1000.0,
+          p95 * 1000.0, timeMs, result->timings.silhouettes, worstAbd, worstFlex, headStats.first,
+          headStats.second, neckStats.first, iou["face_front"], iou["face_side"], result->warnings.size());
       std::fflush(stdout);
       summary.push_back(j);
     }

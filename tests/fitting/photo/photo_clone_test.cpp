@@ -117,8 +117,9 @@ TEST(PhotoClone, SkeletonNearTrueJoints) {
 }
 
 // The head's contour fits (body views, then face views) turned hundreds of head triangles over: the demo's
-// striped face. A fit that turns any is refused with a warning naming the views, and the head keeps the
-// shape before it (measured here: 0 of 5112 turned; 278 with only the face fit refused, ~900 with neither).
+// striped face; they were refused with a warning in every session. The smooth head fit (head_fit.h) keeps
+// every triangle the right way round without being scaled down, so no head warning is left (measured: 0 of
+// 5112 skull triangles turned against the generic body).
 TEST(PhotoClone, FaceFitNeverTurnsTheHeadInsideOut) {
   const PhotoCloneResult& r = cloned();
   const body::GenericBody& g = body::buildGenericBody();
@@ -133,10 +134,8 @@ TEST(PhotoClone, FaceFitNeverTurnsTheHeadInsideOut) {
   }
   std::printf("skull: %zu of %zu triangles turned over\n", turned, skullTriangles);
   EXPECT_LT(turned, skullTriangles / 50);
-  bool warned = false;
   for (const std::string& w : r.warnings)
-    warned = warned || w.find("head") != std::string::npos;
-  EXPECT_TRUE(warned) << "this booth's head fits turn triangles over; the refusal must be reported";
+    EXPECT_EQ(w.find("head"), std::string::npos) << w;
 }
 
 TEST(PhotoClone, TopologyAndSilhouettes) {
