@@ -28,6 +28,7 @@
 #include "fitting/photo/photo_clone.h"
 #include "sim/booth.h"
 #include "tests/fitting/photo/arm_angles.h"
+#include "tests/fitting/photo/booth_views.h"
 #include "tests/support/test_data.h"
 
 namespace station {
@@ -80,20 +81,6 @@ std::vector<PoseCase> poses() {
     }
   }
   return all;
-}
-
-// The photo views of a booth.
-std::vector<photo::PhotoView> viewsOf(const sim::SimBooth& b) {
-  std::vector<photo::PhotoView> views;
-  for (std::size_t i = 0; i < b.rig().photos.size(); ++i) {
-    photo::PhotoView v;
-    v.name = b.rig().photos[i].name;
-    v.camera = b.rig().photos[i].camera;
-    v.image = **b.photo(i);
-    v.plate = *b.backgroundPlate(i);
-    views.push_back(std::move(v));
-  }
-  return views;
 }
 
 // Nearest-neighbour resize of an RGB image to a given height (for the side-by-side PNG).
@@ -170,7 +157,7 @@ int run(int argc, char** argv) {
         summary.push_back(j);
         continue;
       }
-      auto views = viewsOf(**booth);
+      auto views = photo::testing::viewsOf(**booth);
       // STATION_PHOTO_BENCH_NO_FACE=1: without the face views (the head is fitted to the body views).
       if (std::getenv("STATION_PHOTO_BENCH_NO_FACE"))
         std::erase_if(views, [](const photo::PhotoView& v) { return v.name.rfind("face_", 0) == 0; });

@@ -15,6 +15,7 @@
 #include "core/render/render.h"
 #include "fitting/photo/silhouette.h"
 #include "sim/booth.h"
+#include "tests/fitting/photo/booth_views.h"
 
 namespace station::photo {
 namespace {
@@ -35,22 +36,9 @@ std::shared_ptr<sim::SimBooth> booth() {
   return b;
 }
 
-std::vector<PhotoView> viewsOf(const sim::SimBooth& b) {
-  std::vector<PhotoView> views;
-  for (std::size_t i = 0; i < b.rig().photos.size(); ++i) {
-    PhotoView v;
-    v.name = b.rig().photos[i].name;
-    v.camera = b.rig().photos[i].camera;
-    v.image = **b.photo(i);
-    v.plate = *b.backgroundPlate(i);
-    views.push_back(std::move(v));
-  }
-  return views;
-}
-
 const PhotoCloneResult& cloned() {
   static const PhotoCloneResult r = [] {
-    auto res = photoClone(body::buildGenericBody(), viewsOf(*booth()), PhotoOptions{});
+    auto res = photoClone(body::buildGenericBody(), testing::viewsOf(*booth()), PhotoOptions{});
     EXPECT_TRUE(res) << res.error().message();
     return res ? *res : PhotoCloneResult{};
   }();
@@ -73,7 +61,7 @@ ImageGray8 trueMask(const sim::SimBooth& b, const CameraModel& cam) {
 
 TEST(PhotoClone, SilhouetteMatchesTrueMask) {
   ASSERT_TRUE(booth());
-  const auto views = viewsOf(*booth());
+  const auto views = testing::viewsOf(*booth());
   for (const char* name : {"body_front", "body_left"}) {
     const PhotoView& v = viewNamed(views, name);
     std::vector<std::string> warnings;
@@ -146,7 +134,7 @@ TEST(PhotoClone, TopologyAndSilhouettes) {
   ASSERT_TRUE(mesh);
   EXPECT_EQ(mesh->positions.size(), g.skin.positions.size());
   EXPECT_EQ(mesh->triangles, g.skin.triangles);
-  const auto views = viewsOf(*booth());
+  const auto views = testing::viewsOf(*booth());
   // Measured 0.952 front / 0.925 side with the body views framing 1.89 m, 0.944 / 0.924 since they frame
   // 2.15 m (sim.rig.frame_height 2 m: 12% fewer pixels per metre): BELOW the 0.97 (known gap, see
   // docs/photo/README.md): the head/neck, feet and hands keep too much of the generic shape. These bounds
@@ -163,7 +151,7 @@ TEST(PhotoClone, TopologyAndSilhouettes) {
 }
 
 TEST(PhotoClone, EmptyBoothIsAnErrorNamingTheView) {
-  auto views = viewsOf(*booth());
+  auto views = testing::viewsOf(*booth());
   for (PhotoView& v : views)
     if (v.name == "body_front") v.image = v.plate;
   auto r = photoClone(body::buildGenericBody(), views, PhotoOptions{});
@@ -173,7 +161,7 @@ TEST(PhotoClone, EmptyBoothIsAnErrorNamingTheView) {
 }
 
 TEST(PhotoClone, DarkPhotoIsAnError) {
-  auto views = viewsOf(*booth());
+  auto views = testing::viewsOf(*booth());
   for (PhotoView& v : views) {
     if (v.name != "body_left") continue;
     for (auto& p : v.image.pixels())
@@ -186,7 +174,7 @@ TEST(PhotoClone, DarkPhotoIsAnError) {
 }
 
 TEST(PhotoClone, TwoPeopleIsAnError) {
-  auto views = viewsOf(*booth());
+  auto views = testing::viewsOf(*booth());
   for (PhotoView& v : views) {
     if (v.name != "body_front") continue;
     for (int y = 150; y < 750; ++y)
@@ -200,7 +188,7 @@ TEST(PhotoClone, TwoPeopleIsAnError) {
 }
 
 TEST(PhotoClone, SwappedViewsAreAnError) {
-  auto views = viewsOf(*booth());
+  auto views = testing::viewsOf(*booth());
   for (PhotoView& v : views) {
     if (v.name == "body_front")
       v.name = "body_left";
@@ -208,7 +196,7 @@ TEST(PhotoClone, SwappedViewsAreAnError) {
       v.name = "body_front";
   }
   // The cameras stay with the names (a calibration that does not match the photos).
-  auto orig = viewsOf(*booth());
+  auto orig = testing::viewsOf(*booth());
   for (PhotoView& v : views)
     v.camera = viewNamed(orig, v.name).camera;
   auto r = photoClone(body::buildGenericBody(), views, PhotoOptions{});
@@ -218,7 +206,7 @@ TEST(PhotoClone, SwappedViewsAreAnError) {
 
 // Swaps the photos (and plates) of two views; the cameras stay with the names (a miswired rig).
 std::vector<PhotoView> swapPhotos(const char* a, const char* b) {
-  auto views = viewsOf(*booth());
+  auto views = testing::viewsOf(*booth());
   PhotoView* va = nullptr;
   PhotoView* vb = nullptr;
   for (PhotoView& v : views) {
@@ -239,7 +227,7 @@ TEST(PhotoClone, LeftRightSwappedIsAnError) {
 
 TEST(PhotoClone, FlippedSideViewIsAnError) {
   // The right camera flips its image horizontally; the left view alone would pass.
-  auto views = viewsOf(*booth());
+  auto views = testing::viewsOf(*booth());
   for (PhotoView& v : views) {
     if (v.name != "body_right") continue;
     for (ImageRgb8* img : {&v.image, &v.plate}) {
@@ -267,7 +255,7 @@ TEST(PhotoClone, FrontBackSwappedIsAnError) {
 TEST(PhotoClone, HeadCutOffIsAnError) {
   // The camera tilted down: photo and plate content moved up by 240 px (the bottom rows repeat the floor);
   // the frame reaches 2.05 m, 0.35 m (about 155 px) above the visitor's head.
-  auto views = viewsOf(*booth());
+  auto views = testing::viewsOf(*booth());
   for (PhotoView& v : views) {
     if (v.name != "body_front") continue;
     for (ImageRgb8* img : {&v.image, &v.plate}) {
@@ -308,7 +296,7 @@ TEST(PhotoClone, FeaturesJsonRoundTripAndOperatorOverride) {
   crotch.pixel.y() += 30;
   crotch.source = FeatureSource::kOperator;
   edited.find("front")->set(crotch);
-  auto again = photoClone(body::buildGenericBody(), viewsOf(*booth()), PhotoOptions{}, &edited);
+  auto again = photoClone(body::buildGenericBody(), testing::viewsOf(*booth()), PhotoOptions{}, &edited);
   ASSERT_TRUE(again) << again.error().message();
   const FeaturePoint* c2 = again->features.find("front")->find("crotch");
   ASSERT_NE(c2, nullptr);

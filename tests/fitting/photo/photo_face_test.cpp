@@ -13,6 +13,7 @@
 #include "fitting/photo/photo_clone.h"
 #include "fitting/photo/smooth_field.h"
 #include "sim/booth.h"
+#include "tests/fitting/photo/booth_views.h"
 
 namespace station::photo {
 namespace {
@@ -27,19 +28,6 @@ std::shared_ptr<sim::SimBooth> faceBooth() {
     return r ? *r : nullptr;
   }();
   return b;
-}
-
-std::vector<PhotoView> faceViews(const sim::SimBooth& b) {
-  std::vector<PhotoView> views;
-  for (std::size_t i = 0; i < b.rig().photos.size(); ++i) {
-    PhotoView v;
-    v.name = b.rig().photos[i].name;
-    v.camera = b.rig().photos[i].camera;
-    v.image = **b.photo(i);
-    v.plate = *b.backgroundPlate(i);
-    views.push_back(std::move(v));
-  }
-  return views;
 }
 
 PhotoOptions noTexture(bool fitFace) {
@@ -82,7 +70,7 @@ bool warnsAboutTheHead(const PhotoCloneResult& r) {
 // 0.858 -> 0.916; no triangle turned, every pass kept whole.
 TEST(PhotoFace, HeadFitImprovesTheHeadAndTurnsNothing) {
   ASSERT_TRUE(faceBooth());
-  const auto views = faceViews(*faceBooth());
+  const auto views = testing::viewsOf(*faceBooth());
   const body::GenericBody& g = body::buildGenericBody();
   auto without = photoClone(g, views, noTexture(false));
   auto with = photoClone(g, views, noTexture(true));
@@ -114,7 +102,7 @@ TEST(PhotoFace, HeadFitImprovesTheHeadAndTurnsNothing) {
 // brings the avatar's nose forward.
 TEST(PhotoFace, OperatorProfilePointDrivesTheFit) {
   ASSERT_TRUE(faceBooth());
-  const auto views = faceViews(*faceBooth());
+  const auto views = testing::viewsOf(*faceBooth());
   const body::GenericBody& g = body::buildGenericBody();
   auto auto0 = photoClone(g, views, noTexture(true));
   ASSERT_TRUE(auto0) << auto0.error().message();
@@ -149,13 +137,13 @@ TEST(PhotoFace, MissingOrEmptyFaceViewsKeepTheStageWorking) {
   const body::GenericBody& g = body::buildGenericBody();
   // No face views: the head is fitted to the body views.
   std::vector<PhotoView> bodyOnly;
-  for (PhotoView& v : faceViews(*faceBooth()))
+  for (PhotoView& v : testing::viewsOf(*faceBooth()))
     if (v.name.rfind("face_", 0) != 0) bodyOnly.push_back(std::move(v));
   auto r = photoClone(g, bodyOnly, noTexture(true));
   ASSERT_TRUE(r) << r.error().message();
   EXPECT_FALSE(warnsAboutTheHead(*r));
   // Face photos showing the empty booth: a warning naming the view, no crash, the stage succeeds.
-  auto views = faceViews(*faceBooth());
+  auto views = testing::viewsOf(*faceBooth());
   for (PhotoView& v : views)
     if (v.name == "face_side") v.image = v.plate;
   auto e = photoClone(g, views, noTexture(true));
