@@ -36,7 +36,7 @@ def main():
                 "capture_s": cap["seconds"],
                 "fusion_s": fuse["seconds"],
                 "photo_clone_s": fit.get("photo", {}).get("ms", 0) / 1000,
-                "refine_s": refine.get("total_ms", refine.get("totalMs", 0)) / 1000,
+                "refine_s": refine.get("ms", {}).get("total", 0) / 1000,
                 "post_s": post.get("ms", 0) / 1000,
                 "fit_stage_s": fit["seconds"],
                 "export_s": exp.get("export_ms", 0) / 1000,
