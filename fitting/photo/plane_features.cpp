@@ -98,8 +98,11 @@ Eigen::Vector3d PlaneMask::world(double h, double y) const {
   return axis == 0 ? Eigen::Vector3d(h, y, offset) : Eigen::Vector3d(offset, y, h);
 }
 
-PlaneMask resampleMask(const ImageGray8& mask, const CameraModel& camera, int axis, double offset,
-                       double hMin, double hMax, double yMin, double yMax, double step) {
+namespace {
+
+// The empty grid of cells covering [hMin, hMax] x [yMin, yMax] on the plane.
+PlaneMask emptyPlane(int axis, double offset, double hMin, double hMax, double yMin, double yMax,
+                     double step) {
   PlaneMask m;
   m.axis = axis;
   m.offset = offset;
@@ -109,6 +112,14 @@ PlaneMask resampleMask(const ImageGray8& mask, const CameraModel& camera, int ax
   m.cols = std::max(1, static_cast<int>(std::ceil((hMax - hMin) / step)));
   m.rows = std::max(1, static_cast<int>(std::ceil((yMax - yMin) / step)));
   m.cells.assign(static_cast<std::size_t>(m.cols) * m.rows, 0);
+  return m;
+}
+
+}  // namespace
+
+PlaneMask resampleMask(const ImageGray8& mask, const CameraModel& camera, int axis, double offset,
+                       double hMin, double hMax, double yMin, double yMax, double step) {
+  PlaneMask m = emptyPlane(axis, offset, hMin, hMax, yMin, yMax, step);
   // The pixel of a cell centre is projected exactly at every kNode-th cell and interpolated bilinearly in
   // between: the plane -> image map is smooth (near-affine for a plane facing the camera, plus the lens
   // distortion), so the interpolation stays far below a pixel while projecting 64 times fewer points.
@@ -150,14 +161,7 @@ PlaneMask resampleMask(const ImageGray8& mask, const CameraModel& camera, int ax
 
 PlaneMask meshOnPlane(const Mesh& mesh, const Eigen::Vector3d& eye, int axis, double offset, double hMin,
                       double hMax, double yMin, double yMax, double step) {
-  PlaneMask m;
-  m.axis = axis;
-  m.offset = offset;
-  m.h0 = hMin;
-  m.y0 = yMin;
-  m.step = step;
-  m.cols = std::max(1, static_cast<int>(std::ceil((hMax - hMin) / step)));
-  m.rows = std::max(1, static_cast<int>(std::ceil((yMax - yMin) / step)));
+  PlaneMask m = emptyPlane(axis, offset, hMin, hMax, yMin, yMax, step);
   // Each vertex moves along its ray from the eye onto the plane; cells are filled by their centres, as
   // resampleMask samples the image at the projections of the cell centres.
   const int k = axis == 0 ? 2 : 0;  // the plane's normal axis
