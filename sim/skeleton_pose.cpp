@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace station::sim {
 namespace {
@@ -41,6 +42,14 @@ Eigen::Matrix3d rotationFor(const JointRotation& r, const Skeleton& skeleton, co
 }
 
 }  // namespace
+
+JointRotation singleRotation(std::string joint, double angleDeg) {
+  JointRotation r;
+  r.joint = std::move(joint);
+  r.single = true;
+  r.angleDeg = angleDeg;
+  return r;
+}
 
 std::vector<std::string> poseJointNames() {
   return {"l_shoulder", "r_shoulder", "l_elbow",   "r_elbow",      "l_wrist", "r_wrist",

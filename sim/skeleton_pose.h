@@ -19,6 +19,9 @@ struct JointRotation {
       Eigen::Vector3d::Zero();  // Euler degrees about world X, Y, Z, applied X then Y then Z
 };
 
+// A single-angle rotation of one pose joint: angleDeg about the joint's documented axis.
+JointRotation singleRotation(std::string joint, double angleDeg);
+
 // The pose names and the meaning of a single angle for each.
 std::vector<std::string> poseJointNames();
 

@@ -676,21 +676,16 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-sim::JointRotation single(const char* joint, double deg) {
-  sim::JointRotation r;
-  r.joint = joint;
-  r.single = true;
-  r.angleDeg = deg;
-  return r;
-}
-
 // Poses: as loaded, arms slightly lowered with bent elbows, a stride-like leg pose with a forward bend.
 std::vector<std::pair<std::string, std::vector<sim::JointRotation>>> poses(int count) {
   std::vector<std::pair<std::string, std::vector<sim::JointRotation>>> all = {
       {"rest", {}},
       {"elbows",
-       {single("l_elbow", 25), single("r_elbow", 15), single("l_shoulder", -5), single("r_shoulder", -5)}},
-      {"bend", {single("vl5", 8), single("l_knee", 12), single("r_hip", 6), single("l_shoulder", 8)}}};
+       {sim::singleRotation("l_elbow", 25), sim::singleRotation("r_elbow", 15),
+        sim::singleRotation("l_shoulder", -5), sim::singleRotation("r_shoulder", -5)}},
+      {"bend",
+       {sim::singleRotation("vl5", 8), sim::singleRotation("l_knee", 12), sim::singleRotation("r_hip", 6),
+        sim::singleRotation("l_shoulder", 8)}}};
   all.resize(std::min<std::size_t>(all.size(), static_cast<std::size_t>(std::max(count, 1))));
   return all;
 }

@@ -73,15 +73,7 @@ TEST(BuiltinBody, PoseBendsTheElbowAndRaisesTheArm) {
   BodyOptions o;
   o.builtinGridMetres = 0.02;
   auto rest = loadBody(o);
-  JointRotation elbow;
-  elbow.joint = "l_elbow";
-  elbow.single = true;
-  elbow.angleDeg = 90;
-  JointRotation shoulder;
-  shoulder.joint = "r_shoulder";
-  shoulder.single = true;
-  shoulder.angleDeg = 30;
-  o.pose = {elbow, shoulder};
+  o.pose = {singleRotation("l_elbow", 90), singleRotation("r_shoulder", 30)};
   auto posed = loadBody(o);
   ASSERT_TRUE(rest && posed) << (posed ? "" : posed.error().toString());
   const Vec3 restWrist = findPoint(rest->joints, "l_wrist")->position;
@@ -99,11 +91,7 @@ TEST(BuiltinBody, PoseBendsTheElbowAndRaisesTheArm) {
 TEST(BuiltinBody, UnknownJointIsNamed) {
   BodyOptions o;
   o.builtinGridMetres = 0.02;
-  JointRotation r;
-  r.joint = "l_tail";
-  r.single = true;
-  r.angleDeg = 10;
-  o.pose = {r};
+  o.pose = {singleRotation("l_tail", 10)};
   auto body = loadBody(o);
   ASSERT_FALSE(body);
   EXPECT_NE(body.error().message().find("sim.body.pose.l_tail"), std::string::npos) << body.error().message();

@@ -40,30 +40,24 @@ struct PoseCase {
 };
 
 std::vector<PoseCase> poses() {
-  auto single = [](const char* joint, double deg) {
-    sim::JointRotation r;
-    r.joint = joint;
-    r.single = true;
-    r.angleDeg = deg;
-    return r;
-  };
   // Arms raised or lowered from the MakeHuman rest pose, elbows bent forward, legs apart.
   auto arms = [&](const char* name, double shoulder, double elbow, double hip) {
-    PoseCase c{name, {single("l_shoulder", shoulder), single("r_shoulder", shoulder)}};
+    PoseCase c{name,
+               {sim::singleRotation("l_shoulder", shoulder), sim::singleRotation("r_shoulder", shoulder)}};
     if (elbow != 0) {
-      c.rotations.push_back(single("l_elbow", elbow));
-      c.rotations.push_back(single("r_elbow", elbow));
+      c.rotations.push_back(sim::singleRotation("l_elbow", elbow));
+      c.rotations.push_back(sim::singleRotation("r_elbow", elbow));
     }
     if (hip != 0) {
-      c.rotations.push_back(single("l_hip", hip));
-      c.rotations.push_back(single("r_hip", hip));
+      c.rotations.push_back(sim::singleRotation("l_hip", hip));
+      c.rotations.push_back(sim::singleRotation("r_hip", hip));
     }
     return c;
   };
-  std::vector<PoseCase> all = {
-      {"a_pose", {}},
-      {"arms_out",
-       {single("l_shoulder", 20), single("r_shoulder", 20), single("l_hip", 5), single("r_hip", 5)}}};
+  std::vector<PoseCase> all = {{"a_pose", {}},
+                               {"arms_out",
+                                {sim::singleRotation("l_shoulder", 20), sim::singleRotation("r_shoulder", 20),
+                                 sim::singleRotation("l_hip", 5), sim::singleRotation("r_hip", 5)}}};
   const char* env = std::getenv("STATION_PHOTO_BENCH_POSES");
   if (env && *env) {
     all.push_back(arms("abd_m25_el0", -25, 0, 0));

@@ -18,14 +18,6 @@ struct PostureCase {
   double hipDeg;        // sim l_hip / r_hip abduction
 };
 
-sim::JointRotation single(const char* joint, double deg) {
-  sim::JointRotation r;
-  r.joint = joint;
-  r.single = true;
-  r.angleDeg = deg;
-  return r;
-}
-
 // Hip abduction of a skeleton: hip -> knee from straight down in the front plane, degrees.
 double legAngle(const std::map<std::string, Vec3>& joints, int side) {
   const std::string p = side > 0 ? "l_" : "r_";
@@ -45,10 +37,11 @@ TEST_P(PhotoPosture, ArmsElbowsAndLegsFollowTheTrueJoints) {
     o.body.source = sim::BodySource::kBuiltin;
     o.body.builtinArmAbductionDeg = c.abductionDeg;
     o.body.builtinGridMetres = 0.02;
-    if (c.elbowDeg != 0) o.body.pose = {single("l_elbow", c.elbowDeg), single("r_elbow", c.elbowDeg)};
+    if (c.elbowDeg != 0)
+      o.body.pose = {sim::singleRotation("l_elbow", c.elbowDeg), sim::singleRotation("r_elbow", c.elbowDeg)};
     if (c.hipDeg != 0) {
-      o.body.pose.push_back(single("l_hip", c.hipDeg));
-      o.body.pose.push_back(single("r_hip", c.hipDeg));
+      o.body.pose.push_back(sim::singleRotation("l_hip", c.hipDeg));
+      o.body.pose.push_back(sim::singleRotation("r_hip", c.hipDeg));
     }
     o.rig.preset = sim::RigPreset::kNone;
     o.rig.extraHeads.push_back(sim::makeHead("probe", {0, 1, 2}, {0, 1, 0}, 64, 48, 58, 0.4, 3.0));
