@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace station::photo {
 namespace {
@@ -288,6 +289,28 @@ double marchToEdge(const ImageGray8& mask, const Eigen::Vector2d& pc, const Eige
   return kNaN;
 }
 
+// Unset (NaN) scales of fitted contours (non-zero width direction) interpolated along the stack from the
+// nearest set ones on either side, or the nearest one when only one side has any.
+void fillAlongStack(std::vector<double>& scales, const std::vector<Vec3>& wdir) {
+  const int K = static_cast<int>(scales.size());
+  std::vector<double> filled = scales;
+  for (int k = 0; k < K; ++k) {
+    if (std::isfinite(scales[k]) || wdir[k].isZero()) continue;
+    int a = k - 1, b = k + 1;
+    while (a >= 0 && !std::isfinite(scales[a]))
+      --a;
+    while (b < K && !std::isfinite(scales[b]))
+      ++b;
+    if (a >= 0 && b < K)
+      filled[k] = scales[a] + (scales[b] - scales[a]) * (k - a) / double(b - a);
+    else if (a >= 0)
+      filled[k] = scales[a];
+    else if (b < K)
+      filled[k] = scales[b];
+  }
+  scales = std::move(filled);
+}
+
 }  // namespace
 
 Status placeLimbJoints(const body::GenericBody& generic, avatar::FittedBody& fitted,
@@ -325,6 +348,18 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
   for (int pass = 0; pass < std::max(1, options.fineIterations); ++pass) {
     std::vector<Vec3> acc(n, Vec3::Zero());
     std::vector<int> cnt(n, 0);
+    // The occluding parts' projections in each view, once per pass (P changes only after the pass).
+    auto occluderPixels = [&](const FitView& view) {
+      std::vector<Eigen::Vector2d> px;
+      if (view.camera == nullptr || view.occluders == nullptr || view.occluders->size() != n) return px;
+      for (std::size_t v = 0; v < n; ++v)
+        if ((*view.occluders)[v])
+          if (auto q = view.camera->project(P[v])) px.push_back(*q);
+      return px;
+    };
+    const std::vector<Eigen::Vector2d> occluderPxFront = occluderPixels(front),
+                                       occluderPxLeft = occluderPixels(left),
+                                       occluderPxRight = occluderPixels(right);
     for (int seg : segments) {
       const auto& contours = generic.segments[seg].contours;
       const int K = static_cast<int>(contours.size());
@@ -347,13 +382,8 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
         const CameraModel& cam = *view->camera;
         std::vector<double> sp(K, kNaN), sm(K, kNaN);
         std::vector<Vec3> wdir(K, Vec3::Zero());
-        // The occluding parts' projections, once per view and pass.
-        std::vector<Eigen::Vector2d> occluderPx;
-        if (view->occluders != nullptr && view->occluders->size() == n) {
-          for (std::size_t v = 0; v < n; ++v)
-            if ((*view->occluders)[v])
-              if (auto q = cam.project(P[v])) occluderPx.push_back(*q);
-        }
+        const std::vector<Eigen::Vector2d>& occluderPx =
+            view == &front ? occluderPxFront : (view == &left ? occluderPxLeft : occluderPxRight);
         bool anyOccluded = false;
         for (int k = 0; k < K; ++k) {
           if (centre[k].y() > view->maxContourHeight) continue;
@@ -414,24 +444,8 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
         // Occluded sides: interpolated along the stack from the nearest fitted contours on either side
         // (the nearest one when only one side has any); the other side of the same contour when none.
         if (anyOccluded) {
-          for (std::vector<double>* scales : {&sp, &sm}) {
-            std::vector<double> filled = *scales;
-            for (int k = 0; k < K; ++k) {
-              if (std::isfinite((*scales)[k]) || wdir[k].isZero()) continue;
-              int a = k - 1, b = k + 1;
-              while (a >= 0 && !std::isfinite((*scales)[a]))
-                --a;
-              while (b < K && !std::isfinite((*scales)[b]))
-                ++b;
-              if (a >= 0 && b < K)
-                filled[k] = (*scales)[a] + ((*scales)[b] - (*scales)[a]) * (k - a) / double(b - a);
-              else if (a >= 0)
-                filled[k] = (*scales)[a];
-              else if (b < K)
-                filled[k] = (*scales)[b];
-            }
-            *scales = filled;
-          }
+          fillAlongStack(sp, wdir);
+          fillAlongStack(sm, wdir);
           for (int k = 0; k < K; ++k) {
             if (!std::isfinite(sp[k])) sp[k] = sm[k];
             if (!std::isfinite(sm[k])) sm[k] = sp[k];
