@@ -159,6 +159,13 @@ std::string qualityTable(const json& fit, const json& fuse) {
       row("avatar → truth, p95", number(truth["avatar_to_truth"]["p95_mm"], 2) + " mm");
       row("truth → avatar, p95", number(truth["truth_to_avatar"]["p95_mm"], 2) + " mm");
     }
+    if (truth.contains("avatar_to_truth_observed") && truth.contains("avatar_to_truth_holes")) {
+      const json &o = truth["avatar_to_truth_observed"], &h = truth["avatar_to_truth_holes"];
+      row("avatar → truth on the scan (observed), mean / p95",
+          number(o["mean_mm"], 2) + " / " + number(o["p95_mm"], 2) + " mm");
+      row("avatar → truth in holes (photo shape), mean / p95",
+          number(h["mean_mm"], 2) + " / " + number(h["p95_mm"], 2) + " mm");
+    }
     if (truth.contains("avatar_to_truth_by_part")) {
       std::string parts;
       for (auto& [part, v] : truth["avatar_to_truth_by_part"].items())

@@ -50,6 +50,36 @@ SurfaceDistances summariseDistances(std::vector<double> d, double tolerance) {
   return s;
 }
 
+WeightedDistances areaWeightedDistances(const Mesh& mesh, const std::vector<double>& distances) {
+  WeightedDistances w;
+  const std::size_t n = std::min(mesh.positions.size(), distances.size());
+  std::vector<double> area(n, 0.0);
+  for (const auto& t : mesh.triangles) {
+    if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
+    const double a =
+        (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]).norm() /
+        6.0;
+    for (int k = 0; k < 3; ++k)
+      area[t[k]] += a;
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    order[i] = i;
+    w.area += area[i];
+    w.mean += area[i] * distances[i];
+  }
+  if (!(w.area > 0)) return WeightedDistances{};
+  w.mean /= w.area;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return distances[a] < distances[b]; });
+  double cumulative = 0;
+  for (std::size_t i : order) {
+    cumulative += area[i];
+    w.p95 = distances[i];
+    if (cumulative >= 0.95 * w.area) break;
+  }
+  return w;
+}
+
 Result<SurfaceDistances> surfaceDistances(const Mesh& from, const Mesh& to, double tolerance,
                                           double maxDistance) {
   STATION_ASSIGN_OR_RETURN(std::vector<double> d, pointDistances(from, to, maxDistance));

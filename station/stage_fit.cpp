@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <system_error>
+#include <tuple>
 
 #include "acquisition/fusion/fusion.h"
 #include "acquisition/store/raw_store.h"
@@ -113,9 +114,17 @@ Result<json> truthScore(const StageContext& context, const Mesh& avatar, const a
   if (!fs::exists(reference)) return json();
   STATION_ASSIGN_OR_RETURN(const Mesh truth, readMesh(reference));
   STATION_ASSIGN_OR_RETURN(const std::vector<double> toTruthPoints, pointDistances(avatar, truth));
-  STATION_ASSIGN_OR_RETURN(const SurfaceDistances fromTruth, surfaceDistances(truth, avatar, 0.008));
+  STATION_ASSIGN_OR_RETURN(const std::vector<double> fromTruthPoints, pointDistances(truth, avatar));
   json out{{"avatar_to_truth", summariseDistances(toTruthPoints, 0.002).toJson(0.002)},
-           {"truth_to_avatar", fromTruth.toJson(0.008)}};
+           {"truth_to_avatar", summariseDistances(fromTruthPoints, 0.008).toJson(0.008)}};
+  // Per unit of surface as well (each vertex weighted by its area), both ways.
+  for (auto [key, mesh, d] : {std::tuple<const char*, const Mesh*, const std::vector<double>*>{
+                                  "avatar_to_truth", &avatar, &toTruthPoints},
+                              {"truth_to_avatar", &truth, &fromTruthPoints}}) {
+    const WeightedDistances w = areaWeightedDistances(*mesh, *d);
+    out[key]["area_mean_mm"] = 1000 * w.mean;
+    out[key]["area_p95_mm"] = 1000 * w.p95;
+  }
   // Where the avatar is off: avatar -> truth by body part (the vertex's owning segment).
   const body::GenericBody& generic = body::buildGenericBody();
   if (toTruthPoints.size() == generic.grid.size()) {
@@ -131,6 +140,16 @@ Result<json> truthScore(const StageContext& context, const Mesh& avatar, const a
       parts[part] = {{"points", s.points}, {"mean_mm", 1000 * s.mean}, {"p95_mm", 1000 * s.p95}};
     }
     out["avatar_to_truth_by_part"] = parts;
+    // Observed regions (skin projected onto the scan) and holes (every other vertex: photo shape kept, blended
+    // or feature-superior), the split the refinement targets are stated in.
+    std::vector<double> observed, holes;
+    for (std::size_t v = 0; v < toTruthPoints.size() && v < fitted.provenance.size(); ++v)
+      (fitted.provenance[v] == avatar::Provenance::kScan ? observed : holes).push_back(toTruthPoints[v]);
+    for (auto [key, d] : {std::pair<const char*, std::vector<double>*>{"avatar_to_truth_observed", &observed},
+                          {"avatar_to_truth_holes", &holes}}) {
+      const SurfaceDistances s = summariseDistances(std::move(*d), 0.002);
+      out[key] = {{"points", s.points}, {"mean_mm", 1000 * s.mean}, {"p95_mm", 1000 * s.p95}};
+    }
   }
   const fs::path joints = context.layout.truth() / "joints.json";
   if (fs::exists(joints)) {

@@ -19,10 +19,10 @@ constexpr int kLHip = 2, kLAnkle = 4, kRHip = 8, kRAnkle = 10;
 enum class Part { kTorso, kHead, kLLeg, kRLeg, kLArm, kRArm, kLHand, kRHand, kLFoot, kRFoot };
 
 Part partOf(int joint) {
-  if (joint >= 5 && joint <= 7) return Part::kLFoot;
-  if (joint >= 11 && joint <= 13) return Part::kRFoot;
-  if (joint >= 2 && joint <= 4) return Part::kLLeg;
-  if (joint >= 8 && joint <= 10) return Part::kRLeg;
+  if (joint > kLAnkle && joint <= 7) return Part::kLFoot;
+  if (joint > kRAnkle && joint <= 13) return Part::kRFoot;
+  if (joint >= kLHip && joint <= kLAnkle) return Part::kLLeg;
+  if (joint >= kRHip && joint <= kRAnkle) return Part::kRLeg;
   if (joint >= 20 && joint <= 22) return Part::kHead;
   if (joint >= 27 && joint <= 46) return Part::kLHand;
   if (joint >= 51 && joint <= 70) return Part::kRHand;
@@ -253,8 +253,16 @@ avatar::FittedBody roughFit(const body::GenericBody& generic, const Posture& pos
     }
     return v;
   };
-  for (std::size_t j = 0; j < J.size(); ++j)
-    fitted.restJointCentres[j] = apply(partOf(static_cast<int>(j)), J[j]);
+  // Joint centres move with their part, except the ankles (talocrural centres): they go with the foot, so they
+  // keep their place above the heel when the foot is moved along z to the side view's heel and toe. (With the
+  // shin they stayed at the generic's z, behind the heel of a visitor whose shins stand more upright than the
+  // generic's.) The skin the ankle drives, the lowest shin, stays with the leg: moved with the foot it sheared
+  // off the calf above.
+  for (std::size_t j = 0; j < J.size(); ++j) {
+    const int joint = static_cast<int>(j);
+    const Part part = joint == kLAnkle ? Part::kLFoot : (joint == kRAnkle ? Part::kRFoot : partOf(joint));
+    fitted.restJointCentres[j] = apply(part, J[j]);
+  }
   for (std::size_t i = 0; i < generic.skin.positions.size(); ++i) {
     const body::SkinWeights& w = generic.weights[i];
     const Vec3& v = generic.skin.positions[i];
@@ -315,8 +323,9 @@ void fillAlongStack(std::vector<double>& scales, const std::vector<Vec3>& wdir) 
 
 Status placeLimbJoints(const body::GenericBody& generic, avatar::FittedBody& fitted,
                        std::span<const Vec3> capture) {
-  // Knees: the centre of the joint's proximal ring (the boundary contour it shares with the thigh),
-  // descendants moved along; then the rest shape is recomputed. (Tried on shoulders, elbows, wrists and
+  // Knees: the centre of the joint's proximal ring (the boundary contour it shares with the thigh); then the
+  // rest shape is recomputed. Only the knee moves: its descendants keep their places in the skin (moved along,
+  // the ankle left the foot, behind the heel by 1-3 cm). (Tried on shoulders, elbows, wrists and
   // ankles too: there the generic ring centre is a worse estimate than the scaled generic centre.)
   static const int kJoints[] = {3, 9};
   for (int round = 0; round < 2; ++round) {
@@ -327,13 +336,7 @@ Status placeLimbJoints(const body::GenericBody& generic, avatar::FittedBody& fit
       for (std::uint32_t v : contours.front())
         c += fitted.restPositions[v];
       c /= static_cast<double>(contours.front().size());
-      const Vec3 delta = c - fitted.restJointCentres[j];
-      for (std::size_t k = 0; k < fitted.restJointCentres.size(); ++k) {
-        int a = static_cast<int>(k);
-        while (a >= 0 && a != j)
-          a = generic.jointParents[a];
-        if (a == j) fitted.restJointCentres[k] += delta;
-      }
+      fitted.restJointCentres[j] = c;
     }
     STATION_ASSIGN_OR_RETURN(fitted.restPositions, avatar::restFromCapture(generic, fitted, capture));
   }

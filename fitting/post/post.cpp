@@ -1,4 +1,4 @@
-// postProcess: seams, contours, shoulder and joint correction in order, with a report.
+// postProcess: seams, contours, shoulder, floor contact and joint correction in order, with a report.
 #include "fitting/post/post.h"
 
 #include <algorithm>
@@ -62,6 +62,7 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
     STATION_TRY(detail::projectContours(generic, *scan, options, fitted.provenance, capture, report));
   }
   if (options.shoulderSpline) detail::shoulderSpline(generic, options, capture, report);
+  if (options.floorContact) detail::liftOntoFloor(options, capture, report);
   // No step may fold the skin: where a triangle (in the default pose) turned against the generic body's
   // orientation while it did not before post-processing, its corners and their neighbours go back where
   // they were; if folds remain after a few passes every vertex goes back.
@@ -131,6 +132,7 @@ std::string postReportJson(const PostReport& r) {
                    {"reordered", r.contoursReordered}, {"crossing_after", r.contoursCrossingAfter},
                    {"projected", r.contoursProjected}, {"vertices_reprojected", r.verticesReprojected}};
   j["shoulder"] = {{"vertices_moved", r.shoulderVerticesMoved}, {"max_move_m", r.shoulderMaxMove}};
+  j["floor"] = {{"vertices_lifted", r.floorVerticesLifted}, {"max_lift_m", r.floorMaxLift}};
   nlohmann::json joints = nlohmann::json::array();
   for (const auto& m : r.joints)
     joints.push_back({{"joint", m.joint}, {"moved_m", m.moved}});

@@ -2,7 +2,8 @@
 // Post-processing of a refined body (paper §2.3, DESIGN §7.3): seams stuck, contour points reordered to
 // the generic orientation, contours projected onto their plane and re-projected onto the scan, the
 // shoulder rebuilt with a Hermite spline where projection went wrong, and the elbow and knee joint centres
-// moved to the centre of their contour with P' = P M M'^-1 so the skin does not move.
+// moved to the centre of their contour with P' = P M M'^-1 so the skin does not move. The visitor stands
+// on the floor: skin that sank below it (unseen soles) is lifted onto it.
 
 #include <cstddef>
 #include <span>
@@ -26,6 +27,8 @@ struct PostOptions {
   bool shoulderSpline = true;          // rebuild the shoulder top with Hermite splines
   double shoulderTolerance = 0.012;    // shoulder vertices farther than this from the spline move onto it (m)
   bool correctJoints = true;           // elbows and knees to the centre of their contour
+  bool floorContact = true;            // no skin below the floor: soles that sank under it are lifted onto it
+  double floorHeight = 0;              // the standing surface's height in the capture (world) frame (m)
 };
 
 // What post-processing found and did.
@@ -41,6 +44,8 @@ struct PostReport {
   std::size_t verticesReprojected = 0;  // vertices landed on the scan again after the plane projection
   std::size_t shoulderVerticesMoved = 0;
   double shoulderMaxMove = 0;  // m
+  std::size_t floorVerticesLifted = 0;  // vertices that were below the floor, now on it
+  double floorMaxLift = 0;              // deepest of them (m)
   struct JointMove {
     std::string joint;  // H-Anim name
     double moved = 0;   // distance the capture centre moved (m)

@@ -26,4 +26,7 @@ Status projectContours(const body::GenericBody& generic, const refine::ScanIndex
 void shoulderSpline(const body::GenericBody& generic, const PostOptions& options,
                     std::vector<Vec3>& positions, PostReport& report);
 
+// Lifts every position below options.floorHeight onto it (a flat sole where the foot stands) and counts them.
+void liftOntoFloor(const PostOptions& options, std::vector<Vec3>& positions, PostReport& report);
+
 }  // namespace station::post::detail

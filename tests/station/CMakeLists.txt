@@ -24,3 +24,8 @@ set_tests_properties(station_report_session PROPERTIES LABELS station FIXTURES_S
 _station_viewer_test(station_report_chromium station_report TRUE
   --skip-if-missing ${PROJECT_SOURCE_DIR}/tests/viewers/node_modules/puppeteer-core --
   node ${PROJECT_SOURCE_DIR}/tests/viewers/report_check.mjs ${_report_sessions} --shot ${CMAKE_CURRENT_BINARY_DIR}/report_page.png)
+
+# Scoring statistics against the truth.
+station_test(NAME station_scoring_test LABEL station
+  SOURCES scoring_test.cpp
+  DEPS station::cli)

@@ -113,6 +113,15 @@ void checkReportHoldsTheDocumentedFields(const Session& s) {
     EXPECT_GT(parts[part]["points"].get<int>(), 20) << part;
     EXPECT_LT(parts[part]["mean_mm"].get<double>(), 40.0) << part;
   }
+  // ... split into observed regions (projected onto the scan) and holes, together every vertex.
+  const json& observed = report["fit"]["truth"]["avatar_to_truth_observed"];
+  const json& holes = report["fit"]["truth"]["avatar_to_truth_holes"];
+  ASSERT_TRUE(observed.contains("p95_mm") && holes.contains("p95_mm")) << report["fit"]["truth"].dump();
+  EXPECT_EQ(observed["points"].get<int>() + holes["points"].get<int>(),
+            report["fit"]["truth"]["avatar_to_truth"]["points"].get<int>());
+  EXPECT_GT(observed["points"].get<int>(), 1000) << "most of the visitor is seen by the range heads";
+  EXPECT_LT(observed["p95_mm"].get<double>(), holes["p95_mm"].get<double>())
+      << "skin on the scan is closer to the truth than the photo shape kept in the holes";
   // ... measurements included: the truth mesh measured the same way, with the truth joints.
   const json& tm = report["fit"]["truth"]["measurements"];
   ASSERT_TRUE(tm.contains("stature") && tm.contains("waist_girth")) << tm.dump();

@@ -160,5 +160,40 @@ TEST(Post, ShoulderSplineRepairsADent) {
   EXPECT_LT(worst, 0.015);  // from 25 mm down to the spline's distance from the generic shoulder
 }
 
+TEST(Post, SunkSolesAreLiftedOntoTheFloorAndNothingElseMoves) {
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  fitted.pose.rootTranslation = Vec3(0, -0.012, 0);  // the whole body 12 mm down: the soles under the floor
+  auto before = avatar::capturePositions(generic(), fitted);
+  ASSERT_TRUE(before);
+  std::size_t below = 0;
+  for (const Vec3& p : *before)
+    below += p.y() < 0 ? 1 : 0;
+  ASSERT_GT(below, 20u);
+  PostOptions options;
+  options.correctJoints = false;
+  options.shoulderSpline = false;
+  auto report = postProcess(generic(), nullptr, options, fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  EXPECT_EQ(report->floorVerticesLifted, below);
+  EXPECT_NEAR(report->floorMaxLift, 0.012, 1e-3);
+  EXPECT_EQ(report->foldsUndone, 0u);
+  auto after = avatar::capturePositions(generic(), fitted);
+  ASSERT_TRUE(after);
+  double lowest = 1e9, elsewhere = 0;
+  for (std::size_t v = 0; v < after->size(); ++v) {
+    lowest = std::min(lowest, (*after)[v].y());
+    if ((*before)[v].y() >= 0) elsewhere = std::max(elsewhere, ((*after)[v] - (*before)[v]).norm());
+  }
+  EXPECT_GT(lowest, -1e-9) << "nothing is left under the floor";
+  EXPECT_LT(elsewhere, 1e-9) << "skin above the floor does not move";
+  // Off: the soles stay where they were.
+  avatar::FittedBody kept = avatar::genericFitted(generic());
+  kept.pose.rootTranslation = Vec3(0, -0.012, 0);
+  options.floorContact = false;
+  auto report2 = postProcess(generic(), nullptr, options, kept);
+  ASSERT_TRUE(report2);
+  EXPECT_EQ(report2->floorVerticesLifted, 0u);
+}
+
 }  // namespace
 }  // namespace station::post
