@@ -14,7 +14,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Joint indices of the LOA-2 skeleton (fitting/hanim order).
 constexpr int kLShoulder = 25, kLElbow = 26, kLWrist = 27, kRShoulder = 49, kRElbow = 50, kRWrist = 51;
-constexpr int kLHip = 2, kLAnkle = 4, kRHip = 8, kRAnkle = 10;
+constexpr int kLHip = 2, kLKnee = 3, kLAnkle = 4, kRHip = 8, kRAnkle = 10;
 
 enum class Part { kTorso, kHead, kLLeg, kRLeg, kLArm, kRArm, kLHand, kRHand, kLFoot, kRFoot };
 
@@ -228,6 +228,16 @@ avatar::FittedBody roughFit(const body::GenericBody& generic, const Posture& pos
     const double z = std::isfinite(footHeel) ? footHeel + footScale * (v.z() - genericHeel) : v.z();
     return Vec3(v.x() + shift, f(v.y()), z);
   };
+  // Shins: the generic's leans back 10 cm from knee to ankle, the visitor's stands as the foot's place says.
+  // The lower leg is sheared along z from nothing at the knee to the foot's shift at the ankle, so it meets
+  // the foot: translated with the leg instead, the shin met the moved foot with a step at the instep and the
+  // ankle centre ended behind the heel.
+  const double kneeY = J[kLKnee].y(), ankleY = J[kLAnkle].y();
+  const double ankleShift = foot(J[kLAnkle], 0).z() - J[kLAnkle].z();
+  auto shin = [&](const Vec3& v, double shift) {
+    const double t = std::clamp((kneeY - v.y()) / (kneeY - ankleY), 0.0, 1.0);
+    return Vec3(v.x() + shift, f(v.y()), v.z() + t * ankleShift);
+  };
   auto apply = [&](Part part, const Vec3& v) -> Vec3 {
     switch (part) {
       case Part::kTorso:
@@ -235,9 +245,9 @@ avatar::FittedBody roughFit(const body::GenericBody& generic, const Posture& pos
       case Part::kHead:
         return Vec3(v.x(), f(v.y()), v.z());
       case Part::kLLeg:
-        return Vec3(v.x() + hipShift[0], f(v.y()), v.z());
+        return shin(v, hipShift[0]);
       case Part::kRLeg:
-        return Vec3(v.x() + hipShift[1], f(v.y()), v.z());
+        return shin(v, hipShift[1]);
       case Part::kLArm:
         return shoulderNew[0] + sArm[0] * (v - shoulder[0]);
       case Part::kRArm:
@@ -253,16 +263,8 @@ avatar::FittedBody roughFit(const body::GenericBody& generic, const Posture& pos
     }
     return v;
   };
-  // Joint centres move with their part, except the ankles (talocrural centres): they go with the foot, so they
-  // keep their place above the heel when the foot is moved along z to the side view's heel and toe. (With the
-  // shin they stayed at the generic's z, behind the heel of a visitor whose shins stand more upright than the
-  // generic's.) The skin the ankle drives, the lowest shin, stays with the leg: moved with the foot it sheared
-  // off the calf above.
-  for (std::size_t j = 0; j < J.size(); ++j) {
-    const int joint = static_cast<int>(j);
-    const Part part = joint == kLAnkle ? Part::kLFoot : (joint == kRAnkle ? Part::kRFoot : partOf(joint));
-    fitted.restJointCentres[j] = apply(part, J[j]);
-  }
+  for (std::size_t j = 0; j < J.size(); ++j)
+    fitted.restJointCentres[j] = apply(partOf(static_cast<int>(j)), J[j]);
   for (std::size_t i = 0; i < generic.skin.positions.size(); ++i) {
     const body::SkinWeights& w = generic.weights[i];
     const Vec3& v = generic.skin.positions[i];
@@ -324,8 +326,8 @@ void fillAlongStack(std::vector<double>& scales, const std::vector<Vec3>& wdir) 
 Status placeLimbJoints(const body::GenericBody& generic, avatar::FittedBody& fitted,
                        std::span<const Vec3> capture) {
   // Knees: the centre of the joint's proximal ring (the boundary contour it shares with the thigh); then the
-  // rest shape is recomputed. Only the knee moves: its descendants keep their places in the skin (moved along,
-  // the ankle left the foot, behind the heel by 1-3 cm). (Tried on shoulders, elbows, wrists and
+  // rest shape is recomputed. Only the knee moves: its descendants keep their places in the skin (moved
+  // along, the ankle left the foot, behind the heel by 1-3 cm). (Tried on shoulders, elbows, wrists and
   // ankles too: there the generic ring centre is a worse estimate than the scaled generic centre.)
   static const int kJoints[] = {3, 9};
   for (int round = 0; round < 2; ++round) {
