@@ -14,6 +14,7 @@
 #include "station/commands.h"
 #include "station/exit_codes.h"
 #include "station/previews.h"
+#include "station/scoring.h"
 
 namespace station {
 namespace {
@@ -26,7 +27,23 @@ struct RenderCommandOptions {
   int tileWidth = 400;
   int tileHeight = 600;
   std::vector<double> yRange;  // empty, or {lo, hi} in metres
+  std::string heat;            // reference mesh: colour each file by its distance to it
+  double heatFullScaleMm = 10;
 };
+
+// A mesh file in metres (its unit detected from its height unless given), or an error line for `err`.
+Result<Mesh> readMetres(const std::string& file, const std::string& units) {
+  STATION_ASSIGN_OR_RETURN(Mesh mesh, readMesh(file));
+  const Eigen::AlignedBox3d box = boundingBox(mesh);
+  auto unit = resolveUnit(units, box.sizes().y());
+  if (!unit)
+    return Error(ErrorCode::kInvalidArgument,
+                 file + ": " + unit.error().message() + " (give --units m, dm, cm or mm)");
+  const double k = metresPerUnit(*unit);
+  for (Vec3& p : mesh.positions)
+    p *= k;
+  return mesh;
+}
 
 // The triangles whose centroid lies in [lo, hi] (world height, metres), vertices compacted.
 Mesh heightBand(const Mesh& mesh, double lo, double hi) {
@@ -60,28 +77,38 @@ int runRender(const RenderCommandOptions& options, std::ostream& out, std::ostre
     }
     texture = std::move(*t);
   }
+  std::optional<Mesh> reference;
+  if (!options.heat.empty()) {
+    auto r = readMetres(options.heat, options.units);
+    if (!r) {
+      err << "station render: --heat: " << r.error().toString() << "\n";
+      return r.error().code() == ErrorCode::kInvalidArgument ? kExitUsage : exitCodeFor(r.error());
+    }
+    reference = std::move(*r);
+  }
   std::vector<ImageRgb8> strips;
   for (const std::string& file : options.files) {
-    auto mesh = readMesh(file);
+    auto mesh = readMetres(file, options.units);
     if (!mesh) {
       err << "station render: " << mesh.error().toString() << "\n";
-      return exitCodeFor(mesh.error());
+      return mesh.error().code() == ErrorCode::kInvalidArgument ? kExitUsage : exitCodeFor(mesh.error());
     }
     const Eigen::AlignedBox3d box = boundingBox(*mesh);
-    auto unit = resolveUnit(options.units, box.sizes().y());
-    if (!unit) {
-      err << "station render: " << file << ": " << unit.error().message()
-          << " (give --units m, dm, cm or mm)\n";
-      return kExitUsage;
+    if (reference) {
+      // Error map: each vertex coloured by its distance to the reference surface (blue 0, red >= full scale).
+      auto d = pointDistances(*mesh, *reference, 0.2);
+      if (!d) {
+        err << "station render: --heat " << options.heat << ": " << d.error().toString() << "\n";
+        return exitCodeFor(d.error());
+      }
+      const std::vector<float> distances(d->begin(), d->end());
+      mesh->colours = heatColours(distances, options.heatFullScaleMm / 1000.0);
     }
-    const double k = metresPerUnit(*unit);
-    for (Vec3& p : mesh->positions)
-      p *= k;
     Mesh shown =
         options.yRange.empty() ? std::move(*mesh) : heightBand(*mesh, options.yRange[0], options.yRange[1]);
     if (shown.empty()) {
       err << "station render: " << file << ": no triangle between heights " << options.yRange[0] << " and "
-          << options.yRange[1] << " m (the mesh spans " << k * box.min().y() << " .. " << k * box.max().y()
+          << options.yRange[1] << " m (the mesh spans " << box.min().y() << " .. " << box.max().y()
           << " m)\n";
       return kExitUsage;
     }
@@ -125,6 +152,11 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
          "--y-range", options->yRange,
          "only the triangles between these two heights, metres (e.g. 1.2 1.8 for head and shoulders)")
       ->expected(2);
+  cmd->add_option("--heat", options->heat,
+                  "colour every file by its distance to this mesh (an error map: e.g. the avatar against "
+                  "scan.ply or truth/reference.ply): blue 0, green half, red at --heat-max and beyond");
+  cmd->add_option("--heat-max", options->heatFullScaleMm, "distance shown red, millimetres")
+      ->check(CLI::Range(0.1, 1000.0));
   cmd->callback([options, &action] {
     action = [options](std::ostream& out, std::ostream& err) { return runRender(*options, out, err); };
   });

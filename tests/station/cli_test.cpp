@@ -20,11 +20,12 @@ CliRun run(std::vector<std::string> args) {
 }
 
 // A 1.8 m tall thin box (0.3 x 1.8 x 0.2 m) in millimetres, as ASCII OBJ.
-std::string boxObj() {
+// A 300 x 1800 x 200 mm box (millimetres), moved `dz` mm along z.
+std::string boxObj(int dz = 0) {
   std::string obj;
   for (int i = 0; i < 8; ++i) {
     obj += "v " + std::to_string((i & 1) * 300) + " " + std::to_string(((i >> 1) & 1) * 1800) + " " +
-           std::to_string(((i >> 2) & 1) * 200) + "\n";
+           std::to_string(((i >> 2) & 1) * 200 + dz) + "\n";
   }
   return obj + "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
 }
@@ -86,6 +87,28 @@ TEST(StationCli, RenderMeshFilesAndAHeightBand) {
   EXPECT_NE(empty.err.find("no triangle between heights"), std::string::npos) << empty.err;
   CliRun missing = run({"render", (dir / "nope.ply").string(), "--out", (dir / "n.png").string()});
   EXPECT_EQ(missing.code, kExitNotFound);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StationCli, RenderAnErrorMapAgainstAReference) {
+  const auto dir = testing::makeTempDir("cli_heat");
+  ASSERT_TRUE(writeFileAtomic(dir / "box.obj", boxObj()));
+  ASSERT_TRUE(writeFileAtomic(dir / "moved.obj", boxObj(20)));
+  // The same box is 0 mm from the reference (blue), the moved one 20 mm (red at a 10 mm full scale).
+  CliRun r = run({"render", (dir / "box.obj").string(), (dir / "moved.obj").string(), "--heat",
+                  (dir / "box.obj").string(), "--heat-max", "10", "--out", (dir / "heat.png").string(),
+                  "--tile-width", "40", "--tile-height", "60"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  auto png = readImage8(dir / "heat.png");
+  ASSERT_TRUE(png) << png.error().toString();
+  const int same = 20, moved = 3 * 40 + 20;  // the centre of each file's front tile
+  EXPECT_GT(png->at(same, 30, 2), png->at(same, 30, 0) + 30) << "on the reference: blue";
+  EXPECT_GT(png->at(moved, 30, 0), png->at(moved, 30, 2) + 30) << "20 mm off: red";
+  // A missing reference names the option.
+  CliRun missing = run({"render", (dir / "box.obj").string(), "--heat", (dir / "nope.ply").string(), "--out",
+                        (dir / "n.png").string()});
+  EXPECT_EQ(missing.code, kExitNotFound);
+  EXPECT_NE(missing.err.find("--heat"), std::string::npos) << missing.err;
   std::filesystem::remove_all(dir);
 }
 
