@@ -71,7 +71,7 @@ struct RefineOptions {
   // After the folds are resolved, skin the untangling moved (and spikes) lands on the scan again along its
   // normal where that lies this close and folds nothing.
   int relandPasses = 2;           // re-landing passes (0 = off)
-  double relandDistance = 0.015;  // largest re-landing move (m)
+  double relandDistance = 0.03;   // largest re-landing move (m)
 };
 
 // The refinement keys, under "fitting.refine." (enabled, gates, iterations, smoothing).
