@@ -86,8 +86,10 @@ json parse(const std::string& text) {
 }
 
 // The avatar's measurements against the same measurements taken on the truth mesh with the truth joints
-// (mm, avatar minus truth); null when the truth lacks a landmark measureMesh needs.
-json measurementErrors(const Mesh& truth, const json& truthJoints,
+// (mm, avatar minus truth); null when the truth lacks a landmark measureMesh needs. error_truth_landmarks_mm
+// measures the avatar's surface with the truth's joints: what is left there is the surface (shape), the rest
+// of error_mm is where the avatar's joints placed the measurement.
+json measurementErrors(const Mesh& truth, const Mesh& avatar, const json& truthJoints,
                        const std::vector<measure::Measurement>& avatarMeasurements) {
   measure::Landmarks landmarks;
   for (auto it = truthJoints.begin(); it != truthJoints.end(); ++it) {
@@ -96,12 +98,16 @@ json measurementErrors(const Mesh& truth, const json& truthJoints,
   }
   auto onTruth = measure::measureMesh(truth, landmarks);
   if (!onTruth) return json{{"error", onTruth.error().message()}};
+  auto sameLandmarks = measure::measureMesh(avatar, landmarks);
   json out = json::object();
   for (const measure::Measurement& t : *onTruth) {
     for (const measure::Measurement& a : avatarMeasurements) {
       if (a.key != t.key) continue;
       out[t.key] = {{"truth_m", t.value}, {"avatar_m", a.value}, {"error_mm", 1000 * (a.value - t.value)}};
     }
+    if (!sameLandmarks || !out.contains(t.key)) continue;
+    for (const measure::Measurement& s : *sameLandmarks)
+      if (s.key == t.key) out[t.key]["error_truth_landmarks_mm"] = 1000 * (s.value - t.value);
   }
   return out;
 }
@@ -176,7 +182,7 @@ Result<json> truthScore(const StageContext& context, const Mesh& avatar, const a
                      {"mean_mm", n ? 1000 * sum / n : 0.0},
                      {"per_joint_mm", perJoint},
                      {"offset_mm", offsets}};
-    out["measurements"] = measurementErrors(truth, truthJoints, measurements);
+    out["measurements"] = measurementErrors(truth, avatar, truthJoints, measurements);
   }
   return out;
 }

@@ -73,6 +73,104 @@ TorsoLevel torsoLevel(const Mesh& mesh, double x, double y, double z) {
   return out;
 }
 
+// Level of the shoulder-breadth section as a fraction of stature above the floor: about 5 % of stature
+// below the acromion (0.82 of stature in adult proportions), where the deltoids stand out farthest.
+constexpr double kShoulderBreadthLevel = 0.77;
+
+// The mesh with only the triangles whose vertices pass `keep` and only the vertices they use: a plane
+// section searched many times over one region cuts only that region.
+template <typename Keep>
+Mesh trianglesWhere(const Mesh& mesh, Keep keep) {
+  Mesh out;
+  std::vector<std::uint32_t> index(mesh.positions.size(), std::numeric_limits<std::uint32_t>::max());
+  auto use = [&](std::uint32_t v) {
+    if (index[v] == std::numeric_limits<std::uint32_t>::max()) {
+      index[v] = static_cast<std::uint32_t>(out.positions.size());
+      out.positions.push_back(mesh.positions[v]);
+    }
+    return index[v];
+  };
+  for (const Tri& t : mesh.triangles)
+    if (keep(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]))
+      out.triangles.emplace_back(use(t[0]), use(t[1]), use(t[2]));
+  return out;
+}
+
+// Neck girth: the smallest tape loop around the neck: planes through the skull base - shoulder axis at 1 %
+// steps from 10 % to 85 % of the way down, each tilted about the x axis from 10 degrees back to 40 degrees
+// front-down (5 degree steps) so the loop can pass under the chin. The minimum over levels and tilts is a
+// property of the neck's surface; the joints only place the search (moving them by centimetres changes the
+// result by about a millimetre).
+Result<double> smallestNeckGirth(const Mesh& mesh, const Vec3& skull, const Vec3& midShoulder) {
+  const Vec3 centre = 0.5 * (skull + midShoulder);
+  const Vec3 axis = (skull - midShoulder).normalized();
+  if (!axis.allFinite())
+    return Error(ErrorCode::kInvalidArgument, "measure: neck girth: the skull base is on the shoulders");
+  const Mesh neck = trianglesWhere(mesh, [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+    return (a - centre).norm() < 0.25 && (b - centre).norm() < 0.25 && (c - centre).norm() < 0.25;
+  });
+  if (neck.triangles.empty())
+    return Error(ErrorCode::kFailedPrecondition, "measure: neck girth: no surface around the neck");
+  double best = std::numeric_limits<double>::infinity();
+  for (int degrees = -10; degrees <= 40; degrees += 5) {
+    const double a = degrees * 3.14159265358979323846 / 180.0;
+    const Vec3 normal(axis.x(), std::cos(a) * axis.y() - std::sin(a) * axis.z(),
+                      std::sin(a) * axis.y() + std::cos(a) * axis.z());
+    for (int percent = 10; percent <= 85; ++percent) {
+      auto g = convexGirth(neck, skull + 0.01 * percent * (midShoulder - skull), normal, 0.12);
+      if (g) best = std::min(best, *g);
+    }
+  }
+  if (!std::isfinite(best))
+    return Error(ErrorCode::kFailedPrecondition, "measure: neck girth: no section of the neck");
+  return best;
+}
+
+// Chest / bust girth: the horizontal girth of the torso at the level of its greatest forward prominence (the
+// bust points' level) between 10 % and 45 % of the way from the shoulder joints down to the hip joints,
+// sampled every 5 mm (the level: a prominence-weighted centroid, below). Levels where the torso's piece still
+// reaches past both shoulder joints (arms joined to it above the armpits) do not count.
+Result<double> bustGirth(const Mesh& mesh, const Vec3& shL, const Vec3& shR, const Vec3& midHip,
+                         double zTorso) {
+  const Vec3 midSh = 0.5 * (shL + shR);
+  const double torso = midSh.y() - midHip.y();
+  const double y0 = midSh.y() - 0.45 * torso, y1 = midSh.y() - 0.10 * torso;
+  const Mesh chest = trianglesWhere(mesh, [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+    return std::max({a.y(), b.y(), c.y()}) >= y0 && std::min({a.y(), b.y(), c.y()}) <= y1;
+  });
+  const double xOut = std::max(shL.x(), shR.x()), xIn = std::min(shL.x(), shR.x());
+  std::vector<std::pair<double, TorsoLevel>> levels;  // (y, level), rising
+  for (double y = y0; y <= y1 + 1e-9; y += 0.005) {
+    const TorsoLevel l = torsoLevel(chest, midSh.x(), y, zTorso);
+    if (!std::isfinite(l.girth) || (l.left > xOut && l.right < xIn)) continue;
+    levels.push_back({y, l});
+  }
+  if (levels.empty())
+    return Error(ErrorCode::kFailedPrecondition, "measure: chest girth: no section of the torso");
+  // The bust level: the centroid of the levels weighted by how far their front stands within 8 mm of the
+  // most prominent one (a smooth estimate: the front is flat over a centimetre or two near its top, where
+  // the girth changes by 10-15 mm per cm, so the first sample reaching the top would make the level jump).
+  double front = -std::numeric_limits<double>::infinity();
+  for (const auto& l : levels)
+    front = std::max(front, l.second.front);
+  double weights = 0, weighted = 0;
+  for (const auto& [y, l] : levels) {
+    const double w = std::max(0.0, l.front - (front - 0.008));
+    weights += w;
+    weighted += w * y;
+  }
+  const double y = weights > 0 ? weighted / weights : levels.front().first;
+  // The girth at that level, linear between the samples around it.
+  std::size_t i = 0;
+  while (i + 2 < levels.size() && levels[i + 1].first < y)
+    ++i;
+  if (levels.size() == 1) return levels[0].second.girth;
+  const auto& [ya, la] = levels[i];
+  const auto& [yb, lb] = levels[i + 1];
+  const double t = std::clamp((y - ya) / std::max(1e-9, yb - ya), 0.0, 1.0);
+  return la.girth + t * (lb.girth - la.girth);
+}
+
 }  // namespace
 
 Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& normal, double maxRadius) {
@@ -88,29 +186,52 @@ Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& norm
   return detail::hullPerimeter(s, piece);
 }
 
-Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeight) {
-  double best = std::numeric_limits<double>::infinity();
+Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeight, double depth) {
+  // Only triangles that can hold the crotch: near the sagittal line x, above minHeight.
+  std::vector<const Tri*> near;
   for (const Tri& t : mesh.triangles) {
     const Vec3& a = mesh.positions[t[0]];
     const Vec3& b = mesh.positions[t[1]];
     const Vec3& c = mesh.positions[t[2]];
-    // Barycentric of (x, z) in the triangle's xz projection.
-    const double det = (b.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (b.z() - a.z());
-    if (std::abs(det) < 1e-16) continue;
-    const double u = ((x - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (z - a.z())) / det;
-    const double v = ((b.x() - a.x()) * (z - a.z()) - (x - a.x()) * (b.z() - a.z())) / det;
-    if (u < 0 || v < 0 || u + v > 1) continue;
-    const double y = a.y() + u * (b.y() - a.y()) + v * (c.y() - a.y());
-    if (y > minHeight) best = std::min(best, y);
+    if (std::max({a.y(), b.y(), c.y()}) <= minHeight) continue;
+    if (std::min({a.x(), b.x(), c.x()}) > x || std::max({a.x(), b.x(), c.x()}) < x) continue;
+    near.push_back(&t);
   }
+  // Lowest surface point above minHeight on the vertical line through (x, zi); infinity when none.
+  auto lowest = [&](double zi) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Tri* t : near) {
+      const Vec3& a = mesh.positions[(*t)[0]];
+      const Vec3& b = mesh.positions[(*t)[1]];
+      const Vec3& c = mesh.positions[(*t)[2]];
+      // Barycentric of (x, zi) in the triangle's xz projection.
+      const double det = (b.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (b.z() - a.z());
+      if (std::abs(det) < 1e-16) continue;
+      const double u = ((x - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (zi - a.z())) / det;
+      const double v = ((b.x() - a.x()) * (zi - a.z()) - (x - a.x()) * (b.z() - a.z())) / det;
+      if (u < 0 || v < 0 || u + v > 1) continue;
+      const double y = a.y() + u * (b.y() - a.y()) + v * (c.y() - a.y());
+      if (y > minHeight) best = std::min(best, y);
+    }
+    return best;
+  };
+  // The crotch is the saddle's low point along the midline: the underside of the trunk rises towards the
+  // pubis in front and the buttocks behind, so the lowest of the lines is the crotch wherever the
+  // landmark (x, z) put the search.
+  double best = std::numeric_limits<double>::infinity();
+  const int steps = static_cast<int>(std::ceil(std::max(0.0, depth) / 0.005));
+  for (int i = -steps; i <= steps; ++i)
+    best = std::min(best, lowest(z + 0.005 * i));
   if (!std::isfinite(best))
     return Error(ErrorCode::kNotFound,
                  "measure: no surface above the floor between the legs (crotch not found)");
   return best;
 }
 
-Result<std::vector<Measurement>> measureMesh(const Mesh& mesh, const Landmarks& landmarks) {
+Result<std::vector<Measurement>> measureMesh(const Mesh& mesh, const Landmarks& landmarks, double floorY) {
   if (mesh.empty()) return Error(ErrorCode::kInvalidArgument, "measure: the mesh is empty");
+  if (!std::isfinite(floorY))
+    return Error(ErrorCode::kInvalidArgument, "measure: the floor height must be finite");
   Joints j;
   for (const auto& [name, p] : landmarks) {
     const auto index = hanim::jointIndex(name);
@@ -130,44 +251,31 @@ Result<std::vector<Measurement>> measureMesh(const Mesh& mesh, const Landmarks& 
   STATION_ASSIGN_OR_RETURN(const Vec3 anL, j.get("l_ankle"));
   STATION_ASSIGN_OR_RETURN(const Vec3 anR, j.get("r_ankle"));
   const Eigen::AlignedBox3d box = boundingBox(mesh);
-  const double floor = box.min().y();
+  if (std::abs(box.min().y() - floorY) > kFloorTolerance)
+    return Error(ErrorCode::kInvalidArgument,
+                 "measure: the mesh's lowest point is at y = " + std::to_string(box.min().y()) +
+                     " m, more than " + std::to_string(kFloorTolerance) + " m from the floor y = " +
+                     std::to_string(floorY) + " m: put the body on the floor or pass its standing surface");
+  const double floor = floorY;
   const Vec3 midSh = 0.5 * (shL + shR), midHip = 0.5 * (hipL + hipR);
   const double torso = midSh.y() - midHip.y();
   std::vector<Measurement> out;
   auto add = [&](const char* key, const char* iso, double value) { out.push_back({key, iso, value, "m"}); };
 
-  add("stature", "stature", box.max().y() - floor);
+  // Stature: standing surface to the vertex (the highest point of the head).
+  const double stature = box.max().y() - floor;
+  add("stature", "stature", stature);
   STATION_ASSIGN_OR_RETURN(const double crotch,
                            crotchHeight(mesh, midHip.x(), midHip.z(), floor + 0.3 * (midHip.y() - floor)));
   add("inseam", "inside leg length", crotch - floor);
   {
-    // The smallest girth perpendicular to the neck axis between 20 % and 60 % of the way from the skull base
-    // to the shoulders (a tape slid down the neck): where the smallest is does not hang on the landmarks.
-    double best = std::numeric_limits<double>::infinity();
-    for (double s = 0.2; s <= 0.6 + 1e-9; s += 0.05) {
-      auto g = convexGirth(mesh, skull + s * (midSh - skull), skull - midSh, 0.12);
-      if (g) best = std::min(best, *g);
-    }
-    if (!std::isfinite(best))
-      return Error(ErrorCode::kFailedPrecondition, "measure: neck girth: no section of the neck");
-    add("neck_girth", "neck girth", best);
+    STATION_ASSIGN_OR_RETURN(const double g, smallestNeckGirth(mesh, skull, midSh));
+    add("neck_girth", "neck girth", g);
   }
   const double zTorso = 0.5 * (midSh.z() + midHip.z());
   {
-    // At the level of the chest's (bust's) greatest forward prominence between 10 % and 45 % of the way
-    // from the shoulder joints down to the hip joints: a surface landmark, like the bust points. Under the
-    // arms: levels where the torso's piece still reaches past both shoulder joints (arms joined to it above
-    // the armpits) do not count.
-    TorsoLevel bust;
-    const double xOut = std::max(shL.x(), shR.x()), xIn = std::min(shL.x(), shR.x());
-    for (double s = 0.10; s <= 0.45 + 1e-9; s += 0.02) {
-      const TorsoLevel l = torsoLevel(mesh, midSh.x(), midSh.y() - s * torso, zTorso);
-      if (l.left > xOut && l.right < xIn) continue;
-      if (std::isfinite(l.girth) && l.front > bust.front) bust = l;
-    }
-    if (!std::isfinite(bust.girth))
-      return Error(ErrorCode::kFailedPrecondition, "measure: chest girth: no section of the torso");
-    add("chest_girth", "chest girth / bust girth", bust.girth);
+    STATION_ASSIGN_OR_RETURN(const double g, bustGirth(mesh, shL, shR, midHip, zTorso));
+    add("chest_girth", "chest girth / bust girth", g);
   }
   {
     STATION_ASSIGN_OR_RETURN(const double g,
@@ -218,9 +326,13 @@ Result<std::vector<Measurement>> measureMesh(const Mesh& mesh, const Landmarks& 
   add("arm_length", "arm length",
       0.5 * ((shL - elL).norm() + (elL - wrL).norm() + (shR - elR).norm() + (elR - wrR).norm()));
   {
-    const detail::Section s = detail::cut(mesh, Vec3(midSh.x(), midSh.y() - 0.05, midSh.z()), Vec3::UnitY());
+    // Across the deltoids at a level set by the stature (the surface), not by the shoulder joints: our
+    // shoulder centres sit 1-3 cm lower than MakeHuman's and, the arms sloping out below the shoulders,
+    // every millimetre of level moved the breadth by about two.
+    const double y = floor + kShoulderBreadthLevel * stature;
+    const detail::Section s = detail::cut(mesh, Vec3(midSh.x(), y, midSh.z()), Vec3::UnitY());
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    const double xl = std::max(shL.x(), shR.x()) + 0.12, xr = std::min(shL.x(), shR.x()) - 0.12;
+    const double xl = std::max(shL.x(), shR.x()) + 0.15, xr = std::min(shL.x(), shR.x()) - 0.15;
     for (std::size_t i = 0; i < s.a.size(); ++i) {
       for (const Eigen::Vector2d& q : {s.a[i], s.b[i]}) {
         const Vec3 p = s.origin + q.x() * s.e1 + q.y() * s.e2;

@@ -32,14 +32,24 @@ using Landmarks = std::map<std::string, Vec3>;
 // perimeter is returned (m). Errors: the plane misses the mesh near the point.
 Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& normal, double maxRadius = 0.3);
 
-// Crotch height: lowest mesh point above minHeight on the vertical line through (x, z) (m).
-Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeight);
+// Crotch height (m): the low point of the trunk's underside on the sagittal line x: the lowest surface
+// point above minHeight on vertical lines through (x, z') for z' within `depth` of z (5 mm steps),
+// minimised over z'. Only the search start comes from (x, z); the saddle itself is found on the surface.
+Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeight, double depth = 0.15);
 
-// Every measurement of the list in README.md on any mesh (world frame, metres, +Y up, floor at the
-// lowest point). Errors name the missing landmark or the girth that found no section.
-Result<std::vector<Measurement>> measureMesh(const Mesh& mesh, const Landmarks& landmarks);
+// Largest distance (m) the mesh's lowest point may lie from the floor given to measureMesh: the avatar's
+// soles sink up to ~2 cm below the booth floor; a mesh 20 cm off is not standing on it (another frame).
+inline constexpr double kFloorTolerance = 0.2;
 
-// The fitted avatar's measurements: its capture-pose skin and capture joint centres through measureMesh.
+// Every measurement of the list in README.md on any mesh (world frame, metres, +Y up). Heights are taken
+// from the standing surface y = floorY (the booth floor, y = 0 in the world frame; for a scan in another
+// frame pass the height of the surface it stands on). Errors name the missing landmark, the girth that found
+// no section, or a floor more than kFloorTolerance from the mesh's lowest point.
+Result<std::vector<Measurement>> measureMesh(const Mesh& mesh, const Landmarks& landmarks,
+                                             double floorY = 0.0);
+
+// The fitted avatar's measurements: its capture-pose skin and capture joint centres through measureMesh,
+// heights from the booth floor y = 0 (world frame).
 Result<std::vector<Measurement>> measureAvatar(const body::GenericBody& generic,
                                                const avatar::FittedBody& fitted);
 

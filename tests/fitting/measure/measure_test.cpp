@@ -95,7 +95,7 @@ TEST(Measure, GenericBodyMeasurementsArePlausible) {
     v[m.key] = m.value;
   }
   const Eigen::AlignedBox3d box = boundingBox(generic.skin);
-  EXPECT_NEAR(v["stature"], box.max().y() - box.min().y(), 1e-9);
+  EXPECT_NEAR(v["stature"], box.max().y(), 1e-9);  // from the floor y = 0 to the vertex
   const std::map<std::string, std::pair<double, double>> ranges = {
       {"neck_girth", {0.28, 0.46}},      {"chest_girth", {0.75, 1.25}}, {"waist_girth", {0.6, 1.1}},
       {"hip_girth", {0.8, 1.25}},        {"thigh_girth", {0.4, 0.7}},   {"calf_girth", {0.28, 0.45}},
@@ -134,6 +134,8 @@ TEST(Measure, SurfaceLevelledMeasurementsDoNotHangOnTheJoints) {
   moved["l_shoulder"] += Vec3(-0.01, 0.02, 0.01);  // up, inward and forward
   moved["r_shoulder"] += Vec3(0.01, 0.02, 0.01);
   moved["skullbase"] += Vec3(0.0, 0.015, -0.01);
+  moved["l_hip"] += Vec3(0.0, 0.0, 0.035);  // MakeHuman's hip centres sit ~37 mm in front of ours
+  moved["r_hip"] += Vec3(0.0, 0.0, 0.035);
   auto a = measureMesh(*mesh, landmarks);
   auto b = measureMesh(*mesh, moved);
   ASSERT_TRUE(a && b);
@@ -142,9 +144,110 @@ TEST(Measure, SurfaceLevelledMeasurementsDoNotHangOnTheJoints) {
     va[m.key] = m.value;
   for (const Measurement& m : *b)
     vb[m.key] = m.value;
-  for (const char* key : {"chest_girth", "neck_girth"})
-    EXPECT_LT(std::abs(va[key] - vb[key]), 0.004)
+  // With the shoulder-joint level and the crotch on the hip joints' vertical these moved: shoulder breadth
+  // 3.6 mm, inseam 5.3 mm (older joint-placed chest and neck levels: 12 and 30 mm).
+  for (const char* key : {"chest_girth", "neck_girth", "shoulder_breadth", "inseam", "stature"})
+    EXPECT_LT(std::abs(va[key] - vb[key]), 0.002)
         << key << ": " << va[key] << " m with the joints, " << vb[key] << " m with the joints moved";
+}
+
+// Our skull base sits 6.5 cm in front of and 2 cm above MakeHuman's: the neck axis the search is aimed along
+// tilts by ~18 degrees between the two, and the neck's tightest loop must not follow it.
+TEST(Measure, NeckGirthIsTheTightestLoopWhateverTheAxis) {
+  const body::GenericBody& generic = body::buildGenericBody();
+  const avatar::FittedBody fitted = avatar::genericFitted(generic);
+  auto mesh = avatar::captureMesh(generic, fitted);
+  ASSERT_TRUE(mesh);
+  const Landmarks landmarks = jointLandmarks(fitted);
+  Landmarks behind = landmarks;
+  behind["skullbase"] += Vec3(0.0, -0.02, -0.065);
+  auto a = measureMesh(*mesh, landmarks);
+  auto b = measureMesh(*mesh, behind);
+  ASSERT_TRUE(a && b);
+  double na = 0, nb = 0;
+  for (const Measurement& m : *a)
+    if (m.key == "neck_girth") na = m.value;
+  for (const Measurement& m : *b)
+    if (m.key == "neck_girth") nb = m.value;
+  EXPECT_GT(na, 0.25);
+  EXPECT_LT(std::abs(na - nb), 0.002) << na << " m along our axis, " << nb << " m along MakeHuman's";
+}
+
+// The avatar's soles sink 8-22 mm below the booth floor where the truth's stand on it: heights are taken from
+// the standing surface (y = 0), so sunken soles change neither stature nor inseam (before: both were measured
+// from the mesh's lowest point and grew by the depth the soles sank).
+TEST(Measure, HeightsAreFromTheStandingSurfaceNotTheLowestPoint) {
+  const body::GenericBody& generic = body::buildGenericBody();
+  const avatar::FittedBody fitted = avatar::genericFitted(generic);
+  auto mesh = avatar::captureMesh(generic, fitted);
+  ASSERT_TRUE(mesh);
+  const Landmarks landmarks = jointLandmarks(fitted);
+  Mesh sunk = *mesh;
+  for (Vec3& p : sunk.positions)
+    if (p.y() < 0.02) p.y() -= 0.015;  // the soles 15 mm into the floor
+  auto a = measureMesh(*mesh, landmarks);
+  auto b = measureMesh(sunk, landmarks);
+  ASSERT_TRUE(a) << a.error().toString();
+  ASSERT_TRUE(b) << b.error().toString();
+  std::map<std::string, double> va, vb;
+  for (const Measurement& m : *a)
+    va[m.key] = m.value;
+  for (const Measurement& m : *b)
+    vb[m.key] = m.value;
+  const Eigen::AlignedBox3d box = boundingBox(*mesh);
+  EXPECT_NEAR(va["stature"], box.max().y(), 1e-9);
+  for (const char* key : {"stature", "inseam", "shoulder_breadth", "hip_girth"})
+    EXPECT_NEAR(vb[key], va[key], 1e-6) << key;
+}
+
+// A scan in another frame is measured from its own standing surface: the same body 1 m higher with floorY = 1
+// reads the same, and a floor far from the mesh's lowest point is refused rather than measured from.
+TEST(Measure, TheFloorIsTheScansStandingSurface) {
+  const body::GenericBody& generic = body::buildGenericBody();
+  const avatar::FittedBody fitted = avatar::genericFitted(generic);
+  auto mesh = avatar::captureMesh(generic, fitted);
+  ASSERT_TRUE(mesh);
+  const Landmarks landmarks = jointLandmarks(fitted);
+  Mesh raised = *mesh;
+  for (Vec3& p : raised.positions)
+    p.y() += 1.0;
+  Landmarks raisedLandmarks = landmarks;
+  for (auto& [name, p] : raisedLandmarks)
+    p.y() += 1.0;
+  auto a = measureMesh(*mesh, landmarks);
+  auto b = measureMesh(raised, raisedLandmarks, 1.0);
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->size(), b->size());
+  for (std::size_t i = 0; i < a->size(); ++i)
+    EXPECT_NEAR((*b)[i].value, (*a)[i].value, 1e-6) << (*a)[i].key;
+  auto wrongFloor = measureMesh(raised, raisedLandmarks);
+  ASSERT_FALSE(wrongFloor);
+  EXPECT_NE(wrongFloor.error().message().find("floor"), std::string::npos) << wrongFloor.error().message();
+}
+
+// The crotch is the low point of the saddle between the legs, wherever the hip joints' depth starts the
+// search: a trunk whose underside is a parabola in z (lowest at z = 0.02) over two legs.
+TEST(Measure, CrotchIsTheSaddlesLowPoint) {
+  Mesh m;
+  // Underside y = 0.8 + 4 (z - 0.02)^2 over |x| < 0.05, |z| < 0.15: a grid of quads.
+  const int n = 60;
+  for (int i = 0; i <= n; ++i)
+    for (int k = 0; k <= n; ++k) {
+      const double x = -0.05 + 0.1 * i / n, z = -0.15 + 0.3 * k / n;
+      m.positions.emplace_back(x, 0.8 + 4 * (z - 0.02) * (z - 0.02), z);
+    }
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) {
+      const std::uint32_t p = i * (n + 1) + k, q = p + n + 1;
+      m.triangles.emplace_back(p, q, q + 1);
+      m.triangles.emplace_back(p, q + 1, p + 1);
+    }
+  for (double zStart : {-0.06, 0.0, 0.05}) {
+    auto c = crotchHeight(m, 0.0, zStart, 0.3);
+    ASSERT_TRUE(c) << c.error().toString();
+    EXPECT_NEAR(*c, 0.8, 0.0005) << "search started at z = " << zStart;
+  }
+  EXPECT_FALSE(crotchHeight(m, 0.3, 0.0, 0.3));  // no trunk above that line
 }
 
 }  // namespace
