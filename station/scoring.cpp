@@ -56,9 +56,10 @@ WeightedDistances areaWeightedDistances(const Mesh& mesh, const std::vector<doub
   std::vector<double> area(n, 0.0);
   for (const auto& t : mesh.triangles) {
     if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
-    const double a =
-        (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]).norm() /
-        6.0;
+    const double a = (mesh.positions[t[1]] - mesh.positions[t[0]])
+                         .cross(mesh.positions[t[2]] - mesh.positions[t[0]])
+                         .norm() /
+                     6.0;
     for (int k = 0; k < 3; ++k)
       area[t[k]] += a;
   }
@@ -70,7 +71,8 @@ WeightedDistances areaWeightedDistances(const Mesh& mesh, const std::vector<doub
   }
   if (!(w.area > 0)) return WeightedDistances{};
   w.mean /= w.area;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return distances[a] < distances[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return distances[a] < distances[b]; });
   double cumulative = 0;
   for (std::size_t i : order) {
     cumulative += area[i];

@@ -25,9 +25,9 @@ Result<std::vector<double>> pointDistances(const Mesh& from, const Mesh& to, dou
 // The statistics of a set of distances (m).
 SurfaceDistances summariseDistances(std::vector<double> distances, double tolerance);
 
-// The same statistics with each distance weighted by its vertex's share of the surface (a third of the area of
-// every triangle around it), so they describe the surface, not how densely each part is meshed (the MakeHuman
-// hands hold 20% of its vertices on 2% of its area). `distances` are per vertex of `mesh`.
+// The same statistics with each distance weighted by its vertex's share of the surface (a third of the area
+// of every triangle around it), so they describe the surface, not how densely each part is meshed (the
+// MakeHuman hands hold 20% of its vertices on 2% of its area). `distances` are per vertex of `mesh`.
 struct WeightedDistances {
   double mean = 0, p95 = 0;  // metres
   double area = 0;           // square metres measured

@@ -146,8 +146,8 @@ Result<json> truthScore(const StageContext& context, const Mesh& avatar, const a
       parts[part] = {{"points", s.points}, {"mean_mm", 1000 * s.mean}, {"p95_mm", 1000 * s.p95}};
     }
     out["avatar_to_truth_by_part"] = parts;
-    // Observed regions (skin projected onto the scan) and holes (every other vertex: photo shape kept, blended
-    // or feature-superior), the split the refinement targets are stated in.
+    // Observed regions (skin projected onto the scan) and holes (every other vertex: photo shape kept,
+    // blended or feature-superior), the split the refinement targets are stated in.
     std::vector<double> observed, holes;
     for (std::size_t v = 0; v < toTruthPoints.size() && v < fitted.provenance.size(); ++v)
       (fitted.provenance[v] == avatar::Provenance::kScan ? observed : holes).push_back(toTruthPoints[v]);
@@ -196,7 +196,14 @@ Result<json> runFitStage(const StageContext& context) {
 
   // 1. Photo-cloning.
   STATION_ASSIGN_OR_RETURN(const std::vector<photo::PhotoView> views, photoViews(context));
-  STATION_ASSIGN_OR_RETURN(const photo::PhotoOptions photoOptions, photo::photoOptionsFromConfig(config));
+  STATION_ASSIGN_OR_RETURN(photo::PhotoOptions photoOptions, photo::photoOptionsFromConfig(config));
+  STATION_ASSIGN_OR_RETURN(const refine::RefineOptions refineOptions,
+                           refine::refineOptionsFromConfig(config));
+  const bool refining = refineOptions.enabled && fs::exists(context.layout.scan());
+  // The wrist turn serves photo-only sessions: where a scan follows, refinement fits the hands to it from the
+  // straight generic hand better than from a turned one (whole chain: avatar -> truth mean +0.2..+1.1 mm on
+  // four of six bodies with the turn).
+  if (refining) photoOptions.fitHands = false;
   STATION_ASSIGN_OR_RETURN(const std::optional<photo::Features> edited, operatorFeatures(context));
   context.progress.event(
       {"progress", "fit", "", 0, 4, "photo-cloning from " + std::to_string(views.size()) + " photos"});
@@ -222,11 +229,9 @@ Result<json> runFitStage(const StageContext& context) {
   avatar::FittedBody fitted = std::move(clone.body);
 
   // 2. Refinement onto the scan, 3. post-processing.
-  STATION_ASSIGN_OR_RETURN(const refine::RefineOptions refineOptions,
-                           refine::refineOptionsFromConfig(config));
   std::optional<acquisition::Scan> scan;
   std::optional<refine::ScanIndex> scanIndex;  // one acceleration structure for refinement and post
-  if (refineOptions.enabled && fs::exists(context.layout.scan())) {
+  if (refining) {
     STATION_ASSIGN_OR_RETURN(scan, acquisition::readScan(context.layout.scan()));
     context.progress.event({"progress", "fit", "", 1, 4, "refining onto the scan"});
     STATION_ASSIGN_OR_RETURN(scanIndex, refine::buildScanIndex(scan->mesh, scan->confidence));

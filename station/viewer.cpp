@@ -79,7 +79,9 @@ Result<std::string> embeddedViewer(const exporter::AvatarExport& avatar,
       "'Component' + "
       "suffix, document.location.href).href] = url; }"
       "const s = document.createElement('script'); s.type = 'importmap'; s.textContent = JSON.stringify(map);"
-      "document.head.appendChild(s);const wasm = '" + wasmUrl + "';const fetch = window.fetch;"
+      "document.head.appendChild(s);const wasm = '" +
+      wasmUrl +
+      "';const fetch = window.fetch;"
       "window.fetch = (input, init) => wasm && String(input?.url ?? input).endsWith('/mikktspace_bg.wasm') ? "
       "fetch(wasm, init) : fetch(input, init);})();</script>";
   return shim + "<script>" + scriptSafe(*core) +

@@ -11,6 +11,7 @@
 #include "core/log.h"
 #include "core/parallel.h"
 #include "fitting/hanim/hanim.h"
+#include "fitting/photo/hand_fit.h"
 #include "fitting/photo/head_fit.h"
 #include "fitting/photo/plane_features.h"
 #include "fitting/photo/posture.h"
@@ -250,6 +251,15 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
   FitView left, right;
   if (sil.count("left")) left = {&byName["left"]->camera, &sil["left"].mask};
   if (sil.count("right")) right = {&byName["right"]->camera, &sil["right"].mask};
+  // The hands turned at the wrists to their silhouettes (the generic hand hangs straight on the forearm).
+  if (options.fitHands) {
+    STATION_ASSIGN_OR_RETURN(const HandFitReport hands,
+                             fitHands(generic, {front.camera, front.mask}, {left.camera, left.mask},
+                                      {right.camera, right.mask}, options.maxHandTurnDeg, fitted, capture));
+    logger("photo")->debug("hand fit: left {:.1f} deg ({} -> {} px), right {:.1f} deg ({} -> {} px)",
+                           hands.turnDeg[0], hands.mismatchBefore[0], hands.mismatchAfter[0],
+                           hands.turnDeg[1], hands.mismatchBefore[1], hands.mismatchAfter[1]);
+  }
   auto yRange = [](const std::vector<Vec3>& P) {
     double lo = 1e9, hi = -1e9;
     for (const Vec3& p : P) {
@@ -264,12 +274,16 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
   // The torso in the side views: hands held forward and the arms lie next to it, so a nearer bound.
   FitView leftTrunk = left, rightTrunk = right;
   leftTrunk.occlusionFactor = rightTrunk.occlusionFactor = std::min(options.occlusionFactor, 1.5);
-  // Above the armpits the front silhouette's outer edge is the upper arm's: the torso keeps its rough-fit
-  // width there (set from the acromia) instead of being stretched out to the arms (a cape at the shoulders).
+  // Above the armpits the front silhouette's outer edge is the upper arm's: the torso is never widened there
+  // (it keeps at least its rough-fit width, set from the acromia, instead of being stretched out to the arms:
+  // a cape at the shoulders), but it narrows to a shoulder slope that lies inside it (see fitContours for the
+  // limit).
   FitView frontTrunk = front;
   if (const PlaneFeature* la = findFeature(pF, "l_armpit"), *ra = findFeature(pF, "r_armpit"); la && ra)
-    frontTrunk.maxContourHeight = std::min(la->hy.y(), ra->hy.y());
+    frontTrunk.shrinkOnlyAbove = std::min(la->hy.y(), ra->hy.y());
   // Arms and hands over the torso (side views) or beside it (front view) do not make the torso's edge.
+  // (Counting only the forearms and hands in the side views gained side IoU +0.002 but lost 40-60 mm of
+  // chest girth on female_average and female_heavy in the photo-only chain: the upper arm stays.)
   const std::vector<std::uint8_t> arms = armVertices(generic);
   frontTrunk.occluders = leftTrunk.occluders = rightTrunk.occluders = &arms;
   fitContours(generic, kTrunk, frontTrunk, leftTrunk, rightTrunk, options, capture);

@@ -44,6 +44,9 @@ struct PhotoOptions {
   bool fitFace = true;  // fit the head to the face views (the body views when those are missing); false: the
                         // head keeps the rough fit's shape
   bool texture = true;  // build the texture atlas
+  bool fitHands =
+      true;  // turn each hand at the wrist to the silhouettes (false: it hangs straight on the forearm)
+  double maxHandTurnDeg = 60.0;  // largest wrist turn the hand fit may choose
 };
 
 // Every photo-cloning key ("fitting.photo.*") with defaults, ranges and one-line docs.

@@ -32,6 +32,11 @@ ConfigSchema photoConfigSchema() {
   s.addBool("fitting.photo.fit_face", d.fitFace,
             "fit the head to the face views (else the body views); false keeps the rough fit's head");
   s.addBool("fitting.photo.texture", d.texture, "build the texture atlas from the photos");
+  s.addBool("fitting.photo.fit_hands", d.fitHands,
+            "turn each hand at the wrist to the silhouettes (photo-only sessions: with a scan to refine onto "
+            "the hands are fitted to it from the straight hand); false: it hangs straight on the forearm");
+  s.addDouble("fitting.photo.max_hand_turn", d.maxHandTurnDeg, 0, 120, "deg",
+              "largest wrist turn the hand fit may choose");
   return s;
 }
 
@@ -51,6 +56,8 @@ Result<PhotoOptions> photoOptionsFromConfig(const Config& c) {
   o.minViewCosine = c.getDouble("fitting.photo.min_view_cosine");
   o.fitFace = c.getBool("fitting.photo.fit_face");
   o.texture = c.getBool("fitting.photo.texture");
+  o.fitHands = c.getBool("fitting.photo.fit_hands");
+  o.maxHandTurnDeg = c.getDouble("fitting.photo.max_hand_turn");
   if (o.warnBrightness < o.minBrightness) {
     return Error(ErrorCode::kInvalidArgument,
                  "fitting.photo.warn_brightness must be >= fitting.photo.min_brightness");

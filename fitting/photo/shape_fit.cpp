@@ -299,6 +299,34 @@ double marchToEdge(const ImageGray8& mask, const Eigen::Vector2d& pc, const Eige
   return kNaN;
 }
 
+// For a contour centre `pc` outside the mask: the move (metres along e) that puts the contour's extent
+// [tmin, tmax] (metres from the centre) onto the middle of the mask's run across it nearest the centre, found
+// within that extent; NaN when the extent meets no mask pixel.
+double shiftOntoRun(const ImageGray8& mask, const Eigen::Vector2d& pc, const Eigen::Vector2d& e, double tmin,
+                    double tmax, double pxPerMetre) {
+  auto inside = [&](double t) {
+    const Eigen::Vector2d q = pc + t * pxPerMetre * e;
+    const int u = static_cast<int>(std::floor(q.x())), v = static_cast<int>(std::floor(q.y()));
+    return mask.contains(u, v) && mask.at(u, v) != 0;
+  };
+  const double step = 0.5 / pxPerMetre;
+  double hit = kNaN;
+  for (double t = step; t <= std::max(tmax, -tmin) && !std::isfinite(hit); t += step) {
+    if (t <= tmax && inside(t))
+      hit = t;
+    else if (-t >= tmin && inside(-t))
+      hit = -t;
+  }
+  if (!std::isfinite(hit)) return kNaN;
+  // The run from the hit away from the centre, at most the contour's width long.
+  const double dir = hit > 0 ? 1.0 : -1.0, width = tmax - tmin;
+  double far = hit;
+  while (std::abs(far - hit) < width && inside(far + dir * step))
+    far += dir * step;
+  const double runMid = 0.5 * (hit + far), contourMid = 0.5 * (tmin + tmax);
+  return runMid - contourMid;
+}
+
 // Unset (NaN) scales of fitted contours (non-zero width direction) interpolated along the stack from the
 // nearest set ones on either side, or the nearest one when only one side has any.
 void fillAlongStack(std::vector<double>& scales, const std::vector<Vec3>& wdir) {
@@ -385,7 +413,7 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
       for (const FitView* view : {&front, side}) {
         if (!view->camera || !view->mask) continue;
         const CameraModel& cam = *view->camera;
-        std::vector<double> sp(K, kNaN), sm(K, kNaN);
+        std::vector<double> sp(K, kNaN), sm(K, kNaN), shift(K, kNaN);
         std::vector<Vec3> wdir(K, Vec3::Zero());
         const std::vector<Eigen::Vector2d>& occluderPx =
             view == &front ? occluderPxFront : (view == &left ? occluderPxLeft : occluderPxRight);
@@ -402,8 +430,6 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
           auto pc = cam.project(centre[k]);
           auto pw = cam.project(centre[k] + 0.01 * w);
           if (!pc || !pw) continue;
-          const int u = static_cast<int>(std::floor(pc->x())), v = static_cast<int>(std::floor(pc->y()));
-          if (!view->mask->contains(u, v) || !view->mask->at(u, v)) continue;
           const double pxPerM = (*pw - *pc).norm() / 0.01;
           if (pxPerM < 1e-6) continue;
           const Eigen::Vector2d e = (*pw - *pc) / (*pw - *pc).norm();
@@ -416,6 +442,14 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
             tmin = std::min(tmin, t);
           }
           if (tmax < 1e-3 || tmin > -1e-3) continue;
+          const int u = static_cast<int>(std::floor(pc->x())), v = static_cast<int>(std::floor(pc->y()));
+          if (!view->mask->contains(u, v) || !view->mask->at(u, v)) {
+            // The centre lies outside the silhouette (the rough fit put the limb beside the photo's): the
+            // contour is moved along w onto the nearest silhouette run across it within its own extent, and
+            // the next pass fits its sides.
+            shift[k] = shiftOntoRun(*view->mask, *pc, e, tmin, tmax, pxPerM);
+            continue;
+          }
           const double occ = view->occlusionFactor > 0 ? view->occlusionFactor : options.occlusionFactor;
           // A side whose edge an occluding part may make at this height is left to the neighbours: the part
           // projects (within 1.5 cm across the limb) between 70 % of the contour's extent and 2 cm beyond
@@ -434,17 +468,23 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
               hideMinus ? kNaN : marchToEdge(*view->mask, *pc, -e, occ * -tmin * pxPerM, pxPerM);
           double a1 = std::isfinite(mp) ? mp / tmax : kNaN;
           double a2 = std::isfinite(mm) ? mm / -tmin : kNaN;
+          const bool shrinkOnly = centre[k].y() > view->shrinkOnlyAbove;
+          const double top = shrinkOnly ? 1.0 : hi;
+          // Shrink-only contours narrow by at most 5 % per pass: deeper cuts folded the top of the torso
+          // (vt1) against the shoulders, which are not fitted (0.95: front IoU +0.0024 over the photo bench,
+          // 444 turned rest triangles against 475 without the narrowing; unlimited: +0.0047 but 688).
+          const double bottom = shrinkOnly ? std::max(lo, 0.95) : lo;
           if (hidePlus || hideMinus) {
             anyOccluded = true;
-            sp[k] = std::isfinite(a1) ? std::clamp(a1, lo, hi) : kNaN;
-            sm[k] = std::isfinite(a2) ? std::clamp(a2, lo, hi) : kNaN;
+            sp[k] = std::isfinite(a1) ? std::clamp(a1, bottom, top) : kNaN;
+            sm[k] = std::isfinite(a2) ? std::clamp(a2, bottom, top) : kNaN;
             continue;
           }
           if (!std::isfinite(a1) && !std::isfinite(a2)) continue;
           if (!std::isfinite(a1)) a1 = a2;
           if (!std::isfinite(a2)) a2 = a1;
-          sp[k] = std::clamp(a1, lo, hi);
-          sm[k] = std::clamp(a2, lo, hi);
+          sp[k] = std::clamp(a1, bottom, top);
+          sm[k] = std::clamp(a2, bottom, top);
         }
         // Occluded sides: interpolated along the stack from the nearest fitted contours on either side
         // (the nearest one when only one side has any); the other side of the same contour when none.
@@ -471,6 +511,11 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
           sm2[k] = b / wsum;
         }
         for (int k = 0; k < K; ++k) {
+          if (std::isfinite(shift[k])) {
+            for (std::size_t i = 0; i < contours[k].size(); ++i)
+              delta[k][i] += wdir[k] * shift[k];
+            continue;
+          }
           if (!std::isfinite(sp2[k])) continue;
           const Vec3& w = wdir[k];
           for (std::size_t i = 0; i < contours[k].size(); ++i) {

@@ -23,6 +23,10 @@ struct FitView {
   // Contours whose centre lies above this height (world y, m) are not fitted to this view: e.g. the torso
   // above the armpits in the front view, where the silhouette's edge is the arm's, not the torso's.
   double maxContourHeight = std::numeric_limits<double>::infinity();
+  // Contours whose centre lies above this height may only narrow in this view (scale in [0.95, 1] per pass):
+  // e.g. the torso above the armpits in the front view, whose silhouette edge is the arm's where it lies
+  // beyond the torso, and the shoulder's slope or the neck's where it lies inside.
+  double shrinkOnlyAbove = std::numeric_limits<double>::infinity();
   // Optional, per vertex: 1 for the vertices of parts that can lie over the fitted contours in this view
   // (arms and hands over the torso in the side views, hands beside the thighs). A contour side whose
   // silhouette edge such a part may make (its projection reaches that side's edge at the contour's height)

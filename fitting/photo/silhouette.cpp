@@ -2,6 +2,8 @@
 // filled; plus the mesh silhouette rasteriser and mask IoU used for evaluation.
 #include "fitting/photo/silhouette.h"
 
+#include "fitting/photo/raster.h"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -146,25 +148,19 @@ Result<ViewSilhouette> extractSilhouette(const PhotoView& view, const std::strin
 }
 
 ImageGray8 meshSilhouette(const Mesh& mesh, const CameraModel& camera) {
-  cv::Mat m = cv::Mat::zeros(camera.height, camera.width, CV_8U);
-  std::vector<cv::Point> pixel(mesh.positions.size());
+  // Pixels by their centres, as the photos are rendered (our pixel u covers [u, u+1)).
+  std::vector<Eigen::Vector2d> pixel(mesh.positions.size(), Eigen::Vector2d::Zero());
   std::vector<std::uint8_t> valid(mesh.positions.size(), 0);
-  constexpr int kShift = 4;
   for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-    auto p = camera.project(mesh.positions[i]);
-    if (!p) continue;
-    // OpenCV fills pixels by centre at integer coordinates; our pixel u covers [u, u+1).
-    pixel[i] = cv::Point(static_cast<int>(std::lround((p->x() - 0.5) * (1 << kShift))),
-                         static_cast<int>(std::lround((p->y() - 0.5) * (1 << kShift))));
-    valid[i] = 1;
+    if (auto p = camera.project(mesh.positions[i])) {
+      pixel[i] = *p;
+      valid[i] = 1;
+    }
   }
-  for (const Tri& t : mesh.triangles) {
-    if (!valid[t[0]] || !valid[t[1]] || !valid[t[2]]) continue;
-    const cv::Point pts[3] = {pixel[t[0]], pixel[t[1]], pixel[t[2]]};
-    cv::fillConvexPoly(m, pts, 3, cv::Scalar(255), cv::LINE_8, kShift);
-  }
+  std::vector<std::uint8_t> cells;
+  fillTriangles(pixel, valid, mesh.triangles, camera.width, camera.height, 255, cells);
   ImageGray8 out(camera.width, camera.height, 1, 0);
-  std::copy(m.datastart, m.dataend, out.data());
+  std::copy(cells.begin(), cells.end(), out.data());
   return out;
 }
 

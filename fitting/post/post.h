@@ -43,7 +43,7 @@ struct PostReport {
   std::size_t contoursProjected = 0;    // contours projected onto their plane
   std::size_t verticesReprojected = 0;  // vertices landed on the scan again after the plane projection
   std::size_t shoulderVerticesMoved = 0;
-  double shoulderMaxMove = 0;  // m
+  double shoulderMaxMove = 0;           // m
   std::size_t floorVerticesLifted = 0;  // vertices that were below the floor, now on it
   double floorMaxLift = 0;              // deepest of them (m)
   struct JointMove {

@@ -70,8 +70,8 @@ struct RefineOptions {
   double blendedThreshold = 0.001;  // a refused vertex moved more than this is "blended", else "photo" (m)
   // After the folds are resolved, skin the untangling moved (and spikes) lands on the scan again along its
   // normal where that lies this close and folds nothing.
-  int relandPasses = 2;           // re-landing passes (0 = off)
-  double relandDistance = 0.03;   // largest re-landing move (m)
+  int relandPasses = 2;          // re-landing passes (0 = off)
+  double relandDistance = 0.03;  // largest re-landing move (m)
 };
 
 // The refinement keys, under "fitting.refine." (enabled, gates, iterations, smoothing).

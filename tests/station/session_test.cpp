@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <filesystem>
 #include <cctype>
+#include <filesystem>
 #include <sstream>
 
 #include "core/fs.h"
@@ -108,7 +108,8 @@ void checkReportHoldsTheDocumentedFields(const Session& s) {
   EXPECT_LT(report["scan"]["truth"]["scan_to_truth"]["mean_mm"].get<double>(), 5.0);
   // ... broken down by body part (every part of the body has vertices) ...
   const json& parts = report["fit"]["truth"]["avatar_to_truth_by_part"];
-  for (const char* part : {"head", "neck", "torso", "upper_arm", "forearm", "hand", "thigh", "calf", "foot"}) {
+  for (const char* part :
+       {"head", "neck", "torso", "upper_arm", "forearm", "hand", "thigh", "calf", "foot"}) {
     ASSERT_TRUE(parts.contains(part)) << parts.dump();
     EXPECT_GT(parts[part]["points"].get<int>(), 20) << part;
     EXPECT_LT(parts[part]["mean_mm"].get<double>(), 40.0) << part;
@@ -132,7 +133,8 @@ void checkReportHoldsTheDocumentedFields(const Session& s) {
   EXPECT_NE(page->find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(page->find("Measurements"), std::string::npos);
   EXPECT_NE(page->find("inside leg length"), std::string::npos) << "the measurement table lists ISO names";
-  EXPECT_NE(page->find("avatar − truth"), std::string::npos) << "simulated sessions show the measurement errors";
+  EXPECT_NE(page->find("avatar − truth"), std::string::npos)
+      << "simulated sessions show the measurement errors";
   EXPECT_NE(page->find("p95 by body part"), std::string::npos) << "and where the avatar is off";
   EXPECT_EQ(page->find("src=\"preview/"), std::string::npos) << "the report must be self-contained";
 }

@@ -10,7 +10,10 @@
 // adds five arm postures (MakeHuman rest arms raised/lowered by -25..0 degrees, elbows bent 0..30 degrees,
 // legs apart) to a_pose and arms_out, or a comma list of pose names; $STATION_PHOTO_BENCH_DIFF=1 writes
 // silhouette difference PNGs (red: photo only, green: avatar only). Columns sil_ms (the silhouette
-// extraction alone, the stage's floor) and time_ms (the whole stage) are printed side by side.
+// extraction alone, the stage's floor) and time_ms (the whole stage) are printed side by side. The JSON also
+// has iou_truth_mesh (the true body's silhouette against the photo's: the ceiling), silhouette_xor_by_region
+// (where avatar and photo silhouettes differ, per body region) and turned_triangles (rest shape against the
+// generic's); $STATION_PHOTO_BENCH_FIT_HANDS=0 runs without the wrist turn.
 // Usage: photo_bench [body,...]   (default: all six presets; "builtin" = the sim's procedural visitor)
 #include <nlohmann/json.hpp>
 
@@ -25,6 +28,7 @@
 #include "core/fs.h"
 #include "core/raycast/ray_caster.h"
 #include "core/render/render.h"
+#include "fitting/hanim/hanim.h"
 #include "fitting/photo/photo_clone.h"
 #include "sim/booth.h"
 #include "tests/fitting/photo/arm_angles.h"
@@ -75,6 +79,72 @@ std::vector<PoseCase> poses() {
     }
   }
   return all;
+}
+
+// Body regions by segment (joint index), for the surface and silhouette breakdowns.
+const char* regionOf(int joint) {
+  if ((joint >= 5 && joint <= 7) || (joint >= 11 && joint <= 13)) return "feet";
+  if ((joint >= 2 && joint <= 4) || (joint >= 8 && joint <= 10)) return "legs";
+  if (joint >= 20 && joint <= 22) return "head_neck";  // c4, c2, skull (clavicles, scapulae: torso)
+  if ((joint >= 27 && joint <= 46) || joint >= 51) return "hands";  // 47, 48: right clavicle, scapula
+  if (joint == 25 || joint == 26 || joint == 49 || joint == 50) return "arms";
+  return "torso";
+}
+const char* const kRegions[] = {"head_neck", "torso", "arms", "hands", "legs", "feet"};
+
+// Where the avatar's silhouette and the photo's differ, by body region: each avatar-only pixel counts for
+// the region whose triangles cover it, each photo-only pixel for the region of the nearest avatar pixel
+// (multi-source breadth-first search). Fractions of the union, so 1 - IoU = the sum over regions (plus
+// "none": photo-only pixels with no avatar pixel within 200 px).
+nlohmann::ordered_json xorByRegion(const body::GenericBody& generic, const Mesh& mesh,
+                                   const CameraModel& camera, const ImageGray8& photo) {
+  const int w = camera.width, h = camera.height;
+  std::vector<int> label(static_cast<std::size_t>(w) * h, -1);
+  for (int r = 0; r < 6; ++r) {
+    Mesh part;
+    part.positions = mesh.positions;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+      if (std::string(regionOf(generic.triangleSegment[t])) == kRegions[r])
+        part.triangles.push_back(mesh.triangles[t]);
+    const ImageGray8 m = photo::meshSilhouette(part, camera);
+    for (std::size_t i = 0; i < label.size(); ++i)
+      if (m.data()[i] && label[i] < 0) label[i] = r;
+  }
+  std::vector<int> nearest = label, dist(label.size(), -1), queue;
+  for (std::size_t i = 0; i < label.size(); ++i)
+    if (label[i] >= 0) {
+      dist[i] = 0;
+      queue.push_back(static_cast<int>(i));
+    }
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const int i = queue[q], x = i % w, y = i / w;
+    if (dist[i] >= 200) continue;
+    const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+    for (const auto& p : nb) {
+      if (p[0] < 0 || p[1] < 0 || p[0] >= w || p[1] >= h) continue;
+      const int j = p[1] * w + p[0];
+      if (dist[j] >= 0) continue;
+      dist[j] = dist[i] + 1;
+      nearest[j] = nearest[i];
+      queue.push_back(j);
+    }
+  }
+  double avatarOnly[7] = {}, photoOnly[7] = {};
+  std::size_t uni = 0;
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    const bool a = label[i] >= 0, p = photo.data()[i] != 0;
+    uni += a || p;
+    if (a && !p) avatarOnly[label[i]] += 1;
+    if (p && !a) photoOnly[nearest[i] >= 0 ? nearest[i] : 6] += 1;
+  }
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  const double u = std::max<std::size_t>(1, uni);
+  for (int r = 0; r < 7; ++r) {
+    const char* name = r < 6 ? kRegions[r] : "none";
+    j[name] = {{"avatar_only", std::round(1e5 * avatarOnly[r] / u) / 1e5},
+               {"photo_only", std::round(1e5 * photoOnly[r] / u) / 1e5}};
+  }
+  return j;
 }
 
 // Nearest-neighbour resize of an RGB image to a given height (for the side-by-side PNG).
@@ -164,6 +234,8 @@ int run(int argc, char** argv) {
         photo::PhotoOptions cloneOptions;
         if (const char* ff = std::getenv("STATION_PHOTO_BENCH_FIT_FACE"))
           cloneOptions.fitFace = std::string(ff) != "0";
+        if (const char* fh = std::getenv("STATION_PHOTO_BENCH_FIT_HANDS"))
+          cloneOptions.fitHands = std::string(fh) != "0";
         result = photo::photoClone(generic, views, cloneOptions);
         times.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -181,12 +253,35 @@ int run(int argc, char** argv) {
       auto mesh = avatar::captureMesh(generic, result->body);
       if (!mesh) return 1;
       // Silhouette IoU against each photo silhouette.
-      std::map<std::string, double> iou;
+      std::map<std::string, double> iou, iouTruth;
+      nlohmann::ordered_json xorRegions = nlohmann::ordered_json::object(),
+                             truthXor = nlohmann::ordered_json::object();
       for (const photo::ViewSilhouette& s : result->silhouettes) {
         for (const photo::PhotoView& v : views) {
           if (photo::canonicalViewName(v.name) != s.view) continue;
           const ImageGray8 fittedMask = photo::meshSilhouette(*mesh, v.camera);
           iou[s.view] = photo::maskIoU(fittedMask, s.mask);
+          if (s.view == "front" || s.view == "left") {
+            // The ceiling: the true body's own silhouette against the photo's (mask extraction, pixels).
+            const ImageGray8 truthMask = photo::meshSilhouette((*booth)->body().mesh, v.camera);
+            iouTruth[s.view] = photo::maskIoU(truthMask, s.mask);
+            std::size_t truthOnly = 0, photoOnly = 0, uni = 0;
+            for (std::size_t i = 0; i < truthMask.size(); ++i) {
+              const bool a = truthMask.data()[i] != 0, b = s.mask.data()[i] != 0;
+              truthOnly += a && !b;
+              photoOnly += b && !a;
+              uni += a || b;
+            }
+            if (auto rd = renderDepth((*booth)->body().mesh, (*booth)->caster(), v.camera)) {
+              ImageGray8 rm(v.camera.width, v.camera.height, 1, 0);
+              for (std::size_t i = 0; i < rm.size(); ++i)
+                rm.data()[i] = rd->depthMetres.data()[i] > 0 ? 255 : 0;
+              iouTruth[s.view + "_raycast"] = photo::maskIoU(rm, s.mask);
+            }
+            truthXor[s.view] = {{"truth_only", double(truthOnly) / std::max<std::size_t>(1, uni)},
+                                {"photo_only", double(photoOnly) / std::max<std::size_t>(1, uni)}};
+            xorRegions[s.view] = xorByRegion(generic, *mesh, v.camera, s.mask);
+          }
           if (std::getenv("STATION_PHOTO_BENCH_DIFF") &&
               (s.view == "front" || s.view == "left" || s.view == "face_front" || s.view == "face_side")) {
             // Red: photo silhouette only, green: avatar only, grey: both.
@@ -247,14 +342,6 @@ int run(int argc, char** argv) {
       for (const ClosestPoint& c : cps)
         if (c.found()) d.push_back(c.distance);
       // Mean distance per region (segments by joint: head/neck, torso, arms, hands, legs, feet).
-      auto regionOf = [](int joint) -> const char* {
-        if ((joint >= 5 && joint <= 7) || (joint >= 11 && joint <= 13)) return "feet";
-        if ((joint >= 2 && joint <= 4) || (joint >= 8 && joint <= 10)) return "legs";
-        if (joint >= 20 && joint <= 22) return "head_neck";  // c4, c2, skull (clavicles, scapulae: torso)
-        if ((joint >= 27 && joint <= 46) || joint >= 51) return "hands";  // 47, 48: right clavicle, scapula
-        if (joint == 25 || joint == 26 || joint == 49 || joint == 50) return "arms";
-        return "torso";
-      };
       std::map<std::string, std::pair<double, int>> regions;
       for (std::size_t seg = 0; seg < generic.segments.size(); ++seg) {
         for (std::uint32_t v : generic.segments[seg].vertices) {
@@ -292,6 +379,24 @@ int run(int argc, char** argv) {
       j["iou"] = iou;
       j["iou_front"] = iou["front"];
       j["iou_side"] = iou["left"];
+      // Structure: rest-shape triangles turned over against the generic body's, by region.
+      {
+        const std::vector<std::uint8_t> turned =
+            turnedTriangles(generic.skin.triangles, generic.skin.positions, result->body.restPositions);
+        nlohmann::ordered_json byRegion = nlohmann::ordered_json::object();
+        std::size_t total = 0;
+        for (std::size_t t = 0; t < turned.size(); ++t) {
+          if (!turned[t]) continue;
+          ++total;
+          const std::string r = std::string(hanim::joints()[generic.triangleSegment[t]].name);
+          byRegion[r] = byRegion.value(r, 0) + 1;
+        }
+        j["turned_triangles"] = total;
+        j["turned_triangles_by_segment"] = byRegion;
+      }
+      j["iou_truth_mesh"] = iouTruth;
+      j["truth_mesh_xor"] = truthXor;
+      j["silhouette_xor_by_region"] = xorRegions;
       j["joint_mean_mm"] = jointMean * 1000.0;
       j["joint_error_mm"] = joints;
       j["joint_offset_mm"] = jointOffsets;

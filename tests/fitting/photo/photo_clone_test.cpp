@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 
+#include "core/raycast/ray_caster.h"
 #include "core/render/render.h"
 #include "fitting/photo/silhouette.h"
 #include "sim/booth.h"
@@ -135,11 +136,10 @@ TEST(PhotoClone, TopologyAndSilhouettes) {
   EXPECT_EQ(mesh->positions.size(), g.skin.positions.size());
   EXPECT_EQ(mesh->triangles, g.skin.triangles);
   const auto views = testing::viewsOf(*booth());
-  // Measured 0.952 front / 0.925 side with the body views framing 1.89 m, 0.944 / 0.924 since they frame
-  // 2.15 m (sim.rig.frame_height 2 m: 12% fewer pixels per metre): BELOW the issue's 0.97 (known gap, see
-  // docs/photo/README.md): the head/neck, feet and hands keep too much of the generic shape. These bounds
-  // catch regressions.
-  const std::pair<const char*, double> bounds[] = {{"body_front", 0.94}, {"body_left", 0.915}};
+  // Against the true body's ray-cast mask. Measured 0.944 / 0.924 with the OpenCV fill (half a pixel too wide
+  // on every side), 0.967 / 0.935 with pixel-centre coverage, the wrist turn, the shoulders narrowing to the
+  // photo and the limb contours moved onto silhouettes they had missed. These bounds catch regressions.
+  const std::pair<const char*, double> bounds[] = {{"body_front", 0.957}, {"body_left", 0.925}};
   for (const auto& [name, bound] : bounds) {
     const PhotoView& v = viewNamed(views, name);
     const double iou = maskIoU(meshSilhouette(*mesh, v.camera), trueMask(*booth(), v.camera));
@@ -148,6 +148,110 @@ TEST(PhotoClone, TopologyAndSilhouettes) {
   }
   EXPECT_EQ(r.texture.width(), PhotoOptions{}.textureSize);
   EXPECT_EQ(r.texture.channels(), 3);
+}
+
+// The rendered avatar's silhouette (meshSilhouette) covers pixels by their centres like the photos' ray
+// caster: the true body rasterised agrees with its own ray-cast mask (OpenCV's polygon fill, used before,
+// reached only ~0.98: every outline pixel it touched was set, which alone cost 0.02 of silhouette IoU).
+// Measured 1.0000 on both views.
+TEST(PhotoClone, MeshSilhouetteCoversPixelsByTheirCentres) {
+  ASSERT_TRUE(booth());
+  const auto views = testing::viewsOf(*booth());
+  for (const char* name : {"body_front", "body_left"}) {
+    const PhotoView& v = viewNamed(views, name);
+    const double iou = maskIoU(meshSilhouette(booth()->body().mesh, v.camera), trueMask(*booth(), v.camera));
+    std::printf("%s: true body rasterised vs ray-cast IoU %.4f\n", name, iou);
+    EXPECT_GE(iou, 0.995) << name;
+  }
+}
+
+// Silhouette agreement as the issue measures it: the rendered avatar against the photo silhouettes the stage
+// found. Measured front 0.967, side 0.935 on the built-in visitor (issue target 0.97; the photo bench
+// reports 0.955-0.975 / 0.918-0.934 over the MakeHuman bodies).
+TEST(PhotoClone, AvatarSilhouettesAgreeWithThePhotos) {
+  const PhotoCloneResult& r = cloned();
+  const body::GenericBody& g = body::buildGenericBody();
+  auto mesh = avatar::captureMesh(g, r.body);
+  ASSERT_TRUE(mesh);
+  const auto views = testing::viewsOf(*booth());
+  const std::pair<const char*, double> bounds[] = {{"front", 0.959}, {"left", 0.928}};
+  for (const auto& [view, bound] : bounds) {
+    const ViewSilhouette* s = nullptr;
+    for (const ViewSilhouette& x : r.silhouettes)
+      if (x.view == view) s = &x;
+    ASSERT_NE(s, nullptr) << view;
+    const double iou =
+        maskIoU(meshSilhouette(*mesh, viewNamed(views, "body_" + std::string(view)).camera), s->mask);
+    std::printf("%s: avatar vs photo silhouette IoU %.4f\n", view, iou);
+    EXPECT_GE(iou, bound) << view;
+  }
+}
+
+// The wrist turn (fitting.photo.fit_hands): the generic hand hanging straight on the forearm misses the
+// visitor's; turned at the wrist it covers more of the photo silhouettes and lies nearer the true hand. The
+// turn is a pose change only: the rest shape keeps the straight hand (same rest positions as without the
+// turn, up to the contour fit that follows). Measured on the built-in visitor: hands to truth 11.2 -> 9.8 mm,
+// mean front/side IoU against the true masks 0.9481 -> 0.9511, wrists turned 12 / 13 degrees (the photo
+// bench: hands 17-47 -> 7-19 mm, IoU front +0.013, side +0.013 over the MakeHuman bodies).
+TEST(PhotoClone, HandFitTurnsTheHandsOntoTheirSilhouettes) {
+  const body::GenericBody& g = body::buildGenericBody();
+  const auto views = testing::viewsOf(*booth());
+  PhotoOptions straight;
+  straight.fitHands = false;
+  straight.texture = false;
+  auto without = photoClone(g, views, straight);
+  ASSERT_TRUE(without) << without.error().message();
+  const PhotoCloneResult& with = cloned();
+  auto m0 = avatar::captureMesh(g, without->body);
+  auto m1 = avatar::captureMesh(g, with.body);
+  ASSERT_TRUE(m0 && m1);
+  // Hand vertices (wrist and finger segments) to the true surface.
+  auto handToTruth = [&](const Mesh& m) {
+    std::vector<Eigen::Vector3f> pts;
+    for (std::size_t seg = 0; seg < g.segments.size(); ++seg) {
+      const int j = static_cast<int>(seg);
+      if (!((j >= 27 && j <= 46) || (j >= 51 && j <= 70))) continue;
+      for (std::uint32_t v : g.segments[seg].vertices)
+        pts.push_back(m.positions[v].cast<float>());
+    }
+    std::vector<ClosestPoint> cps(pts.size());
+    booth()->caster().closestPoints(pts, 1.0f, cps);
+    double sum = 0;
+    for (const ClosestPoint& c : cps)
+      sum += c.found() ? c.distance : 1.0;
+    return sum / std::max<std::size_t>(1, cps.size());
+  };
+  const double d0 = handToTruth(*m0), d1 = handToTruth(*m1);
+  double iou0 = 0, iou1 = 0;
+  for (const char* name : {"body_front", "body_left"}) {
+    const PhotoView& v = viewNamed(views, name);
+    const ImageGray8 truth = trueMask(*booth(), v.camera);
+    iou0 += maskIoU(meshSilhouette(*m0, v.camera), truth) / 2;
+    iou1 += maskIoU(meshSilhouette(*m1, v.camera), truth) / 2;
+  }
+  const double turnL = Eigen::AngleAxisd(with.body.pose.rotations[27]).angle() * 180 / M_PI;
+  const double turnR = Eigen::AngleAxisd(with.body.pose.rotations[51]).angle() * 180 / M_PI;
+  std::printf(
+      "hands to truth %.1f -> %.1f mm, mean IoU front/side %.4f -> %.4f, wrist turns %.1f / %.1f deg\n",
+      1000 * d0, 1000 * d1, iou0, iou1, turnL, turnR);
+  EXPECT_EQ(without->body.pose.rotations[27].angularDistance(Eigen::Quaterniond::Identity()), 0.0);
+  EXPECT_GT(turnL, 2.0);
+  EXPECT_GT(turnR, 2.0);
+  EXPECT_LE(std::max(turnL, turnR), PhotoOptions{}.maxHandTurnDeg + 1e-6);
+  EXPECT_LT(d1, 0.95 * d0);
+  EXPECT_GT(iou1, iou0 + 0.0015);
+  // The turn lives in the pose: the rest hand stays the generic's straight one (no turned triangle there).
+  Mesh rest0 = g.skin, rest1 = g.skin;
+  rest0.positions = without->body.restPositions;
+  rest1.positions = with.body.restPositions;
+  const std::vector<std::uint8_t> turned =
+      turnedTriangles(g.skin.triangles, rest0.positions, rest1.positions);
+  std::size_t handTurned = 0;
+  for (std::size_t t = 0; t < turned.size(); ++t) {
+    const int j = g.triangleSegment[t];
+    if (turned[t] && ((j >= 27 && j <= 46) || (j >= 51 && j <= 70))) ++handTurned;
+  }
+  EXPECT_EQ(handTurned, 0u);
 }
 
 TEST(PhotoClone, EmptyBoothIsAnErrorNamingTheView) {

@@ -1,0 +1,196 @@
+// Wrist turn of each hand by coordinate descent on the silhouette mismatch around the hand.
+#include "fitting/photo/hand_fit.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/parallel.h"
+#include "fitting/animation/skeleton.h"
+#include "fitting/photo/raster.h"
+
+namespace station::photo {
+namespace {
+
+constexpr int kWrist[2] = {27, 51};     // l_wrist, r_wrist
+constexpr int kHandLast[2] = {46, 70};  // the hand's joints: wrist .. last finger joint
+// Coordinate descent steps (degrees about world x, y, z): coarse to fine.
+constexpr double kSteps[] = {8.0, 4.0, 2.0};
+
+// The silhouette mismatch of one view in a window around one hand: the rest of the body rasterised once,
+// the hand's triangles per candidate turn.
+class HandWindow {
+ public:
+  HandWindow(const HandView& view, std::span<const Vec3> P, std::span<const Tri> triangles,
+             const std::vector<double>& handWeight, const Vec3& wrist, double reach)
+      : view_(view) {
+    if (!view.camera || !view.mask) return;
+    const auto c = view.camera->project(wrist);
+    const auto r = view.camera->project(wrist + Vec3(reach, 0, 0));
+    const auto r2 = view.camera->project(wrist + Vec3(0, 0, reach));
+    if (!c || !r || !r2) return;
+    const double radius = std::max((*r - *c).norm(), (*r2 - *c).norm());
+    x0_ = std::max(0, static_cast<int>(c->x() - radius));
+    y0_ = std::max(0, static_cast<int>(c->y() - radius));
+    w_ = std::min(view.camera->width, static_cast<int>(c->x() + radius) + 1) - x0_;
+    h_ = std::min(view.camera->height, static_cast<int>(c->y() + radius) + 1) - y0_;
+    if (w_ <= 0 || h_ <= 0) return;
+    px_.assign(P.size(), Eigen::Vector2d::Zero());
+    valid_.assign(P.size(), 0);
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (auto q = view.camera->project(P[i])) {
+        px_[i] = *q - Eigen::Vector2d(x0_, y0_);
+        valid_[i] = 1;
+      }
+    }
+    std::vector<Tri> still;
+    for (const Tri& t : triangles) {
+      const bool moves = handWeight[t[0]] > 0 || handWeight[t[1]] > 0 || handWeight[t[2]] > 0;
+      (moves ? moving_ : still).push_back(t);
+    }
+    std::vector<std::uint8_t> base;
+    fillTriangles(px_, valid_, still, w_, h_, 1, base);
+    // A cell the hand covers changes the mismatch by gain_ = [photo empty] - [base differs from photo].
+    gain_.resize(base.size());
+    stamp_.assign(base.size(), 0);
+    for (int y = 0; y < h_; ++y) {
+      for (int x = 0; x < w_; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w_ + x;
+        const int photo = view.mask->at(x0_ + x, y0_ + y) ? 1 : 0;
+        baseMismatch_ += base[i] != photo;
+        gain_[i] = static_cast<std::int8_t>((photo == 0) - (base[i] != photo));
+      }
+    }
+    active_ = true;
+  }
+  bool active() const { return active_; }
+  // Mismatching cells in the window with the hand's vertices at `moved` (indices `handVertices`): the rest
+  // of the body's mismatch plus the gains of the cells the hand covers (each once).
+  long mismatch(std::span<const std::uint32_t> handVertices, std::span<const Vec3> moved) {
+    if (!active_) return 0;
+    for (std::size_t k = 0; k < handVertices.size(); ++k) {
+      const std::uint32_t i = handVertices[k];
+      auto q = view_.camera->project(moved[k]);
+      valid_[i] = q.has_value();
+      if (q) px_[i] = *q - Eigen::Vector2d(x0_, y0_);
+    }
+    ++round_;
+    long n = baseMismatch_;
+    for (const Tri& t : moving_) {
+      if (!valid_[t[0]] || !valid_[t[1]] || !valid_[t[2]]) continue;
+      forEachCoveredCell(px_[t[0]], px_[t[1]], px_[t[2]], w_, h_, [&](int x, int y) {
+        const std::size_t i = static_cast<std::size_t>(y) * w_ + x;
+        if (stamp_[i] == round_) return;
+        stamp_[i] = round_;
+        n += gain_[i];
+      });
+    }
+    return n;
+  }
+
+ private:
+  HandView view_;
+  std::vector<Tri> moving_;
+  std::vector<Eigen::Vector2d> px_;
+  std::vector<std::uint8_t> valid_;
+  std::vector<std::int8_t> gain_;
+  std::vector<std::uint32_t> stamp_;  // the evaluation that last counted each cell
+  std::uint32_t round_ = 0;
+  long baseMismatch_ = 0;
+  int x0_ = 0, y0_ = 0, w_ = 0, h_ = 0;
+  bool active_ = false;
+};
+
+Eigen::Matrix3d turn(const Eigen::Vector3d& degrees) {
+  const double a = degrees.norm();
+  if (a < 1e-9) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(a * M_PI / 180.0, degrees / a).toRotationMatrix();
+}
+
+}  // namespace
+
+Result<HandFitReport> fitHands(const body::GenericBody& generic, const HandView& front, const HandView& left,
+                               const HandView& right, double maxTurnDeg, avatar::FittedBody& fitted,
+                               std::vector<Vec3>& capture) {
+  HandFitReport report;
+  STATION_ASSIGN_OR_RETURN(std::vector<Eigen::Isometry3d> world, avatar::captureJointWorld(fitted));
+  const std::size_t n = capture.size();
+  // The two hands in parallel (each reads the capture, writes only its own turn: degrees about world x, y,
+  // z). (A size change about the wrist as well was tried: side IoU +0.004, but the surface 0.15 mm farther
+  // from the truth; the photos' hands differ in the fingers' spread and curl, not in size.)
+  Eigen::Vector3d found[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  auto fitOne = [&](int s) {
+    // Hand weight per vertex: the skin weight of the wrist and finger joints. With identity wrist and finger
+    // rotations every hand joint moves like the wrist, so turning the hand by Q about the wrist centre c
+    // moves a vertex of hand weight w to p + w (Q - I)(p - c) (exact for LBS).
+    std::vector<double> weight(n, 0.0);
+    std::vector<std::uint32_t> hand;
+    for (std::size_t i = 0; i < n; ++i) {
+      const body::SkinWeights& sw = generic.weights[i];
+      for (int k = 0; k < body::kMaxInfluences; ++k)
+        if (sw.joints[k] >= kWrist[s] && sw.joints[k] <= kHandLast[s]) weight[i] += sw.weights[k];
+      if (weight[i] > 0) hand.push_back(static_cast<std::uint32_t>(i));
+    }
+    if (hand.empty()) return;
+    const Vec3 c = world[kWrist[s]].translation();
+    double reach = 0;
+    for (std::uint32_t i : hand)
+      reach = std::max(reach, (capture[i] - c).norm());
+    const HandView& own = s == 0 ? (left.camera ? left : right) : (right.camera ? right : left);
+    HandWindow windows[2] = {HandWindow(front, capture, generic.skin.triangles, weight, c, reach * 1.1),
+                             HandWindow(own, capture, generic.skin.triangles, weight, c, reach * 1.1)};
+    if (!windows[0].active() && !windows[1].active()) return;
+    std::vector<Vec3> moved(hand.size());
+    auto cost = [&](const Eigen::Vector3d& deg) {
+      const Eigen::Matrix3d Q = turn(deg) - Eigen::Matrix3d::Identity();
+      for (std::size_t k = 0; k < hand.size(); ++k)
+        moved[k] = capture[hand[k]] + weight[hand[k]] * (Q * (capture[hand[k]] - c));
+      return windows[0].mismatch(hand, moved) + windows[1].mismatch(hand, moved);
+    };
+    Eigen::Vector3d best = Eigen::Vector3d::Zero();
+    long bestCost = cost(best);
+    report.mismatchBefore[s] = bestCost;
+    for (double step : kSteps) {
+      for (bool improved = true; improved;) {
+        improved = false;
+        for (int axis = 0; axis < 3; ++axis) {
+          for (double sign : {1.0, -1.0}) {
+            Eigen::Vector3d trial = best;
+            trial[axis] += sign * step;
+            if (trial.norm() > maxTurnDeg) continue;
+            const long e = cost(trial);
+            if (e < bestCost) {
+              bestCost = e;
+              best = trial;
+              improved = true;
+            }
+          }
+        }
+      }
+    }
+    report.mismatchAfter[s] = bestCost;
+    found[s] = best;
+  };
+  parallelFor(2, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t s = begin; s < end; ++s)
+      fitOne(static_cast<int>(s));
+  });
+  bool changed = false;
+  for (int s = 0; s < 2; ++s) {
+    const Eigen::Vector3d& best = found[s];
+    report.turnDeg[s] = best.norm();
+    if (best.norm() < 1e-9) continue;
+    // Into the pose: the wrist's world rotation becomes Q times its current one, A R_w -> Q A R_w with A the
+    // parent's accumulated rotation, so the local rotation R_w -> A^-1 Q A R_w.
+    const int parent = generic.jointParents[kWrist[s]];
+    const Eigen::Matrix3d A = world[parent].linear();
+    Eigen::Quaterniond& r = fitted.pose.rotations[kWrist[s]];
+    r = Eigen::Quaterniond(A.transpose() * turn(best) * A * r.toRotationMatrix()).normalized();
+    changed = true;
+  }
+  if (changed) {
+    STATION_ASSIGN_OR_RETURN(capture, avatar::capturePositions(generic, fitted));
+  }
+  return report;
+}
+
+}  // namespace station::photo
