@@ -43,6 +43,14 @@ Mesh ellipticCylinder(double a, double b, double y0, double y1, double cx = 0, d
 }
 
 // The fitted body's capture joint centres by H-Anim name.
+// Measurement values by key.
+std::map<std::string, double> byKey(const std::vector<Measurement>& measurements) {
+  std::map<std::string, double> v;
+  for (const Measurement& m : measurements)
+    v[m.key] = m.value;
+  return v;
+}
+
 Landmarks jointLandmarks(const avatar::FittedBody& fitted) {
   Landmarks landmarks;
   auto centres = avatar::captureJointCentres(fitted);
@@ -139,16 +147,12 @@ TEST(Measure, SurfaceLevelledMeasurementsDoNotHangOnTheJoints) {
   auto a = measureMesh(*mesh, landmarks);
   auto b = measureMesh(*mesh, moved);
   ASSERT_TRUE(a && b);
-  std::map<std::string, double> va, vb;
-  for (const Measurement& m : *a)
-    va[m.key] = m.value;
-  for (const Measurement& m : *b)
-    vb[m.key] = m.value;
+  const std::map<std::string, double> va = byKey(*a), vb = byKey(*b);
   // With the shoulder-joint level and the crotch on the hip joints' vertical these moved: shoulder breadth
   // 3.6 mm, inseam 5.3 mm (older joint-placed chest and neck levels: 12 and 30 mm).
   for (const char* key : {"chest_girth", "neck_girth", "shoulder_breadth", "inseam", "stature"})
-    EXPECT_LT(std::abs(va[key] - vb[key]), 0.002)
-        << key << ": " << va[key] << " m with the joints, " << vb[key] << " m with the joints moved";
+    EXPECT_LT(std::abs(va.at(key) - vb.at(key)), 0.002)
+        << key << ": " << va.at(key) << " m with the joints, " << vb.at(key) << " m with the joints moved";
 }
 
 // Our skull base sits 6.5 cm in front of and 2 cm above MakeHuman's: the neck axis the search is aimed along
@@ -189,15 +193,11 @@ TEST(Measure, HeightsAreFromTheStandingSurfaceNotTheLowestPoint) {
   auto b = measureMesh(sunk, landmarks);
   ASSERT_TRUE(a) << a.error().toString();
   ASSERT_TRUE(b) << b.error().toString();
-  std::map<std::string, double> va, vb;
-  for (const Measurement& m : *a)
-    va[m.key] = m.value;
-  for (const Measurement& m : *b)
-    vb[m.key] = m.value;
+  const std::map<std::string, double> va = byKey(*a), vb = byKey(*b);
   const Eigen::AlignedBox3d box = boundingBox(*mesh);
-  EXPECT_NEAR(va["stature"], box.max().y(), 1e-9);
+  EXPECT_NEAR(va.at("stature"), box.max().y(), 1e-9);
   for (const char* key : {"stature", "inseam", "shoulder_breadth", "hip_girth"})
-    EXPECT_NEAR(vb[key], va[key], 1e-6) << key;
+    EXPECT_NEAR(vb.at(key), va.at(key), 1e-6) << key;
 }
 
 // A scan in another frame is measured from its own standing surface: the same body 1 m higher with floorY = 1
