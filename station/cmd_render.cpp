@@ -31,18 +31,27 @@ struct RenderCommandOptions {
   double heatFullScaleMm = 10;
 };
 
-// A mesh file in metres (its unit detected from its height unless given), or an error line for `err`.
-Result<Mesh> readMetres(const std::string& file, const std::string& units) {
-  STATION_ASSIGN_OR_RETURN(Mesh mesh, readMesh(file));
-  const Eigen::AlignedBox3d box = boundingBox(mesh);
-  auto unit = resolveUnit(units, box.sizes().y());
-  if (!unit)
-    return Error(ErrorCode::kInvalidArgument,
-                 file + ": " + unit.error().message() + " (give --units m, dm, cm or mm)");
+// A mesh file scaled to metres (its unit detected from its height unless given). On failure the error goes to
+// `err` after `prefix` and `code` is set: the reader's exit code, or a usage error when the unit cannot be
+// told.
+std::optional<Mesh> readMetres(const std::string& file, const std::string& units, const std::string& prefix,
+                               std::ostream& err, int& code) {
+  auto mesh = readMesh(file);
+  if (!mesh) {
+    err << prefix << mesh.error().toString() << "\n";
+    code = exitCodeFor(mesh.error());
+    return std::nullopt;
+  }
+  auto unit = resolveUnit(units, boundingBox(*mesh).sizes().y());
+  if (!unit) {
+    err << prefix << file << ": " << unit.error().message() << " (give --units m, dm, cm or mm)\n";
+    code = kExitUsage;
+    return std::nullopt;
+  }
   const double k = metresPerUnit(*unit);
-  for (Vec3& p : mesh.positions)
+  for (Vec3& p : mesh->positions)
     p *= k;
-  return mesh;
+  return std::move(*mesh);
 }
 
 // The triangles whose centroid lies in [lo, hi] (world height, metres), vertices compacted.
@@ -77,22 +86,16 @@ int runRender(const RenderCommandOptions& options, std::ostream& out, std::ostre
     }
     texture = std::move(*t);
   }
+  int code = kExitOk;
   std::optional<Mesh> reference;
   if (!options.heat.empty()) {
-    auto r = readMetres(options.heat, options.units);
-    if (!r) {
-      err << "station render: --heat: " << r.error().toString() << "\n";
-      return r.error().code() == ErrorCode::kInvalidArgument ? kExitUsage : exitCodeFor(r.error());
-    }
-    reference = std::move(*r);
+    reference = readMetres(options.heat, options.units, "station render: --heat: ", err, code);
+    if (!reference) return code;
   }
   std::vector<ImageRgb8> strips;
   for (const std::string& file : options.files) {
-    auto mesh = readMetres(file, options.units);
-    if (!mesh) {
-      err << "station render: " << mesh.error().toString() << "\n";
-      return mesh.error().code() == ErrorCode::kInvalidArgument ? kExitUsage : exitCodeFor(mesh.error());
-    }
+    auto mesh = readMetres(file, options.units, "station render: ", err, code);
+    if (!mesh) return code;
     const Eigen::AlignedBox3d box = boundingBox(*mesh);
     if (reference) {
       // Error map: each vertex coloured by its distance to the reference surface (blue 0, red >= full scale).

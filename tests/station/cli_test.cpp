@@ -87,6 +87,10 @@ TEST(StationCli, RenderMeshFilesAndAHeightBand) {
   EXPECT_NE(empty.err.find("no triangle between heights"), std::string::npos) << empty.err;
   CliRun missing = run({"render", (dir / "nope.ply").string(), "--out", (dir / "n.png").string()});
   EXPECT_EQ(missing.code, kExitNotFound);
+  // An unreadable format is bad input (not a usage error).
+  ASSERT_TRUE(writeFileAtomic(dir / "box.xyz", "1 2 3\n"));
+  CliRun format = run({"render", (dir / "box.xyz").string(), "--out", (dir / "x.png").string()});
+  EXPECT_EQ(format.code, kExitBadInput) << format.err;
   std::filesystem::remove_all(dir);
 }
 
