@@ -188,6 +188,23 @@ std::string qualityTable(const json& fit, const json& fuse) {
 
 namespace {
 
+// The motion check: does the avatar play its motion without folding where the generic body does not?
+std::string animationSection(const json& a) {
+  if (!a.is_object() || !a.contains("frames_checked")) return "";
+  std::string t = "<h2>Animation check</h2><p>Motion <code>" + html(a.value("motion", "")) + "</code>, " +
+                  std::to_string(a["frames_checked"].get<std::size_t>()) +
+                  " frames played on the avatar and " +
+                  "on the generic body (linear blend skinning, as the viewers do): ";
+  const std::size_t worst = a["worst_folded"].get<std::size_t>();
+  if (worst == 0) return t + "no triangle folds that the generic body does not fold too.</p>";
+  std::string segments;
+  for (auto& [segment, n] : a["worst_frame_by_segment"].items())
+    segments += (segments.empty() ? "" : ", ") + segment + " " + std::to_string(n.get<std::size_t>());
+  return t + std::to_string(a["frames_with_folds"].get<std::size_t>()) + " frames fold, at worst " +
+         std::to_string(worst) + " triangles (frame " + std::to_string(a["worst_frame"].get<std::size_t>()) +
+         ", " + number(a["worst_frame_seconds"], 2) + " s: " + html(segments) + ").</p>";
+}
+
 // measurementsJson's object {key: {iso, unit, value}} as the report's array of {key, iso_name, value, unit}.
 json measurementArray(const json& measurements) {
   if (measurements.is_array()) return measurements;
@@ -203,7 +220,7 @@ json measurementArray(const json& measurements) {
 
 }  // namespace
 
-Result<json> buildReportJson(const StageContext& context, const json& files) {
+Result<json> buildReportJson(const StageContext& context, const json& files, const json& animation) {
   const SessionLayout& l = context.layout;
   const json capture = readStage(l, "capture"), fuse = readStage(l, "fuse"), fit = readStage(l, "fit");
   json stages = json::array();
@@ -222,6 +239,8 @@ Result<json> buildReportJson(const StageContext& context, const json& files) {
   if (fit.contains("photo") && fit["photo"].contains("warnings"))
     for (const json& w : fit["photo"]["warnings"])
       warnings.push_back(w);
+  if (animation.is_object() && animation.contains("warning"))
+    warnings.push_back("export: " + animation["warning"].get<std::string>());
   return json{
       {"schema", kReportSchema},
       {"versions",
@@ -237,15 +256,17 @@ Result<json> buildReportJson(const StageContext& context, const json& files) {
       {"fit", fit},
       {"measurements", measurementArray(fit.value("measurements", json()))},
       {"stages", stages},
+      {"animation", animation},
       {"warnings", warnings},
       {"files", files}};
 }
 
-Status writeReport(const StageContext& context, const exporter::AvatarExport& avatar, const json& filesIn) {
+Status writeReport(const StageContext& context, const exporter::AvatarExport& avatar, const json& filesIn,
+                   const json& animation) {
   const SessionLayout& l = context.layout;
   json files = filesIn;
   files["features_overlays"] = drawFeatures(l);
-  STATION_ASSIGN_OR_RETURN(json report, buildReportJson(context, files));
+  STATION_ASSIGN_OR_RETURN(json report, buildReportJson(context, files, animation));
   STATION_TRY(writeFileAtomic(l.report(), report.dump(2) + "\n"));
   if (!context.config.config.getBool("report.html")) return {};
 
@@ -295,6 +316,7 @@ Status writeReport(const StageContext& context, const exporter::AvatarExport& av
   page += "<h2>Measurements</h2>" +
           measurementTable(report["measurements"], truthMeasurements ? *truthMeasurements : json());
   page += "<h2>Fit quality</h2>" + qualityTable(report["fit"], report["scan"]);
+  page += animationSection(report["animation"]);
   page +=
       "<h2>Devices</h2><table><tr><th>id</th><th>kind</th><th>frames</th><th>retries</th><th>state</th></tr>";
   for (const json& d : report["devices"])

@@ -14,11 +14,14 @@ namespace station {
 inline constexpr const char* kReportSchema = "station-report/1";
 
 // Builds report.json from stages/*.json and the session index, then report.html (when report.html is on).
+// `animation` is the export stage's motion check (motionFoldsJson; null when none ran).
 Status writeReport(const StageContext& context, const exporter::AvatarExport& avatar,
-                   const nlohmann::json& files);
+                   const nlohmann::json& files, const nlohmann::json& animation = nullptr);
 
-// The report as JSON (what report.json holds), from a session folder's stage summaries.
-Result<nlohmann::json> buildReportJson(const StageContext& context, const nlohmann::json& files);
+// The report as JSON (what report.json holds), from a session folder's stage summaries and the export
+// stage's files and motion check (its "warning", when present, joins the report's warnings).
+Result<nlohmann::json> buildReportJson(const StageContext& context, const nlohmann::json& files,
+                                       const nlohmann::json& animation = nullptr);
 
 // Standard base64 of bytes (for data: URLs).
 std::string base64(std::string_view bytes);

@@ -21,6 +21,12 @@ ConfigSchema exportSchema() {
   s.addString("export.motion", "builtin",
               "motion the avatar plays: builtin (a walk cycle) or a BVH file (relative to the config)");
   s.addDouble("export.fps", 30, 1, 120, "Hz", "frame rate of the exported motion");
+  s.addBool("export.check_motion", true,
+            "play the exported motion on the avatar and the generic body and report (and warn about) "
+            "triangles only the avatar folds");
+  s.addInt("export.motion_fold_tolerance", 100, 0, 1000000, "triangles",
+           "warn when the avatar folds more triangles than this in one frame of the motion (the report "
+           "always shows the count)");
   s.addString("export.name", "avatar", "humanoid name written into the exports (letters, digits, _ and -)");
   return s;
 }

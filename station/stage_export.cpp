@@ -10,6 +10,7 @@
 #include "fitting/animation/skeleton.h"
 #include "fitting/avatar/avatar.h"
 #include "fitting/avatar/avatar_io.h"
+#include "fitting/avatar/motion_check.h"
 #include "fitting/export/export.h"
 #include "station/motion_source.h"
 #include "station/pipeline.h"
@@ -124,6 +125,36 @@ Status writePreviews(const StageContext& context, const body::GenericBody& gener
   return {};
 }
 
+// The motion check for the report; a "warning" when the avatar folds more than `tolerance` triangles in a
+// frame.
+json motionFoldsJson(const avatar::MotionFolds& folds, const animation::Motion& motion,
+                     std::size_t tolerance) {
+  json bySegment = json::object();
+  for (const auto& [segment, n] : folds.worstBySegment)
+    bySegment[segment] = n;
+  json j = {{"motion", motion.name},
+            {"frames_checked", folds.framesChecked},
+            {"frames_with_folds", folds.framesWithFolds},
+            {"total_folded", folds.totalFolded},
+            {"worst_folded", folds.worstFolded},
+            {"worst_frame", folds.worstFrame},
+            {"worst_frame_seconds", static_cast<double>(folds.worstFrame) / motion.fps},
+            {"worst_frame_by_segment", bySegment},
+            {"worst_frame_triangles", folds.worstTriangles}};
+  if (folds.worstFolded > tolerance) {
+    std::string segments;
+    for (const auto& [segment, n] : folds.worstBySegment)
+      segments += (segments.empty() ? "" : ", ") + segment + " " + std::to_string(n);
+    j["warning"] =
+        "the avatar folds " + std::to_string(folds.worstFolded) + " triangles the generic body does not at " +
+        std::to_string(static_cast<double>(folds.worstFrame) / motion.fps).substr(0, 5) + " s of motion '" +
+        motion.name + "' (" + segments + "; " + std::to_string(folds.framesWithFolds) + " of " +
+        std::to_string(folds.framesChecked) +
+        " frames fold): look at those segments in the viewer; re-fit or re-scan if they look wrong";
+  }
+  return j;
+}
+
 }  // namespace
 
 Result<json> runExportStage(const StageContext& context) {
@@ -142,6 +173,17 @@ Result<json> runExportStage(const StageContext& context) {
   STATION_ASSIGN_OR_RETURN(
       const animation::Motion motion,
       loadExportMotion(motionSpec, config.getDouble("export.fps"), fitted.restJointCentres));
+  json animationCheck = nullptr;
+  if (config.getBool("export.check_motion")) {
+    const auto checkStart = std::chrono::steady_clock::now();
+    STATION_ASSIGN_OR_RETURN(const avatar::MotionFolds folds, avatar::motionFolds(generic, fitted, motion));
+    animationCheck = motionFoldsJson(
+        folds, motion, static_cast<std::size_t>(config.getInt("export.motion_fold_tolerance")));
+    animationCheck["ms"] =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - checkStart).count();
+    if (animationCheck.contains("warning"))
+      context.warn("export", animationCheck["warning"].get<std::string>());
+  }
 
   exporter::AvatarExport avatar;
   avatar.structure = &generic;
@@ -184,12 +226,10 @@ Result<json> runExportStage(const StageContext& context) {
   const double previewMs = ms(previewStart);
   context.progress.event({"progress", "export", "", 2, 3, "writing the report"});
   const auto reportStart = Clock::now();
-  STATION_TRY(writeReport(context, avatar, files));
-  return json{{"files", files},
-              {"export_ms", exportMs},
-              {"previews_ms", previewMs},
-              {"report_ms", ms(reportStart)},
-              {"message", "avatar and report written"}};
+  STATION_TRY(writeReport(context, avatar, files, animationCheck));
+  return json{
+      {"files", files},           {"animation", animationCheck},  {"export_ms", exportMs},
+      {"previews_ms", previewMs}, {"report_ms", ms(reportStart)}, {"message", "avatar and report written"}};
 }
 
 }  // namespace station

@@ -52,6 +52,8 @@ def run_one(station, config, sessions, sets):
         "photo_ms": fit.get("photo", {}).get("ms"),
         "refine_ms": fit.get("refine", {}).get("ms", {}).get("total"),
         "fit_s": fit.get("seconds"),
+        "rest_folds": fit.get("post", {}).get("rest_folds"),
+        "animation": {k: v for k, v in (report.get("animation") or {}).items() if k != "worst_frame_triangles"},
         "warnings": report.get("warnings", []),
     }
     return row
@@ -64,6 +66,8 @@ def main():
     ap.add_argument("--data", default=None)
     ap.add_argument("--presets", default=",".join(PRESETS))
     ap.add_argument("--photo-only", action="store_true")
+    ap.add_argument("--motion", default=None,
+                    help="BVH the avatars play for the animation check (export.motion; default the built-in walk)")
     ap.add_argument("--set", action="append", default=[], help="extra key=value passed to every station run")
     ap.add_argument("--out", default="build/chain_bench.json")
     a = ap.parse_args()
@@ -76,6 +80,8 @@ def main():
                     f"sim.body.makehuman.dir={mh}"]
             if a.photo_only:
                 sets.append("fitting.refine.enabled=false")
+            if a.motion:
+                sets.append(f"export.motion={os.path.abspath(a.motion)}")
             sets += a.set
             rows[preset] = run_one(a.station, a.config, os.path.join(work, preset), sets)
     finally:
@@ -116,6 +122,13 @@ def main():
         for preset, r in rows.items():
             by = r["avatar_to_truth_by_part"] or {}
             print(f"| {preset} | " + " | ".join(f"{by[p]['p95_mm']:.1f}" if p in by else "" for p in parts) + " |")
+    print("\nstructure: default-pose triangles turned against the generic body's (post-processing before → after "
+          "untangling); the avatar's folds the generic body does not make while playing the export motion\n\n"
+          "| body | rest folds | motion | worst frame folds | frames folding |\n|---|---|---|---|---|")
+    for preset, r in rows.items():
+        rf, an = r.get("rest_folds") or {}, r.get("animation") or {}
+        print(f"| {preset} | {rf.get('before', '')} → {rf.get('after', '')} | {an.get('motion', '')} | "
+              f"{an.get('worst_folded', '')} | {an.get('frames_with_folds', '')} / {an.get('frames_checked', '')} |")
     print(f"(mm; measurements: avatar − truth mesh measured the same way) wrote {a.out}")
 
 

@@ -113,6 +113,9 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
       report.skinDriftMax = std::max(report.skinDriftMax, drift);
     }
   }
+  // Last: no triangle of the default-pose skin (what every export carries) faces the wrong way, whichever
+  // stage (photo-cloning, refinement, the joint moves above) turned it.
+  if (options.untangleRest) detail::untangleRest(generic, fitted.restPositions, report);
   STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> after, avatar::capturePositions(generic, fitted));
   report.seamGapMax = std::max(seamGap(generic, after, &report.seamMismatches),
                                seamGap(generic, fitted.restPositions, nullptr));
@@ -138,6 +141,9 @@ std::string postReportJson(const PostReport& r) {
     joints.push_back({{"joint", m.joint}, {"moved_m", m.moved}});
   j["joints"] = joints;
   j["folds_undone"] = r.foldsUndone;
+  j["rest_folds"] = {{"before", r.restFoldsBefore},
+                     {"after", r.restFoldsAfter},
+                     {"vertices_untangled", r.restVerticesUntangled}};
   j["skin_drift_max_m"] = r.skinDriftMax;
   j["ms"] = r.ms;
   j["warnings"] = r.warnings;

@@ -29,6 +29,7 @@ struct PostOptions {
   bool correctJoints = true;           // elbows and knees to the centre of their contour
   bool floorContact = true;            // no skin below the floor: soles that sank under it are lifted onto it
   double floorHeight = 0;              // the standing surface's height in the capture (world) frame (m)
+  bool untangleRest = true;            // straighten default-pose triangles turned over against the generic's
 };
 
 // What post-processing found and did.
@@ -51,6 +52,9 @@ struct PostReport {
     double moved = 0;   // distance the capture centre moved (m)
   };
   std::vector<JointMove> joints;  // l/r_elbow, l/r_knee
+  std::size_t restFoldsBefore = 0;        // default-pose triangles turned against the generic's, before ...
+  std::size_t restFoldsAfter = 0;         // ... and after untangling (0 unless a warning says otherwise)
+  std::size_t restVerticesUntangled = 0;  // vertices the untangling moved
   std::size_t foldsUndone = 0;    // triangles a step would have flipped (their corners reverted)
   double skinDriftMax = 0;        // largest skin movement caused by the joint moves (m), ~1e-12
   double ms = 0;                  // time taken

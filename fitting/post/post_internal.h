@@ -29,4 +29,9 @@ void shoulderSpline(const body::GenericBody& generic, const PostOptions& options
 // Lifts every position below options.floorHeight onto it (a flat sole where the foot stands) and counts them.
 void liftOntoFloor(const PostOptions& options, std::vector<Vec3>& positions, PostReport& report);
 
+// Straightens triangles of the default-pose skin `rest` turned over against the generic body's: the skin's
+// offset from the generic body is smoothed in growing rings around them. Counts in the report (and a
+// warning if any stay turned).
+void untangleRest(const body::GenericBody& generic, std::vector<Vec3>& rest, PostReport& report);
+
 }  // namespace station::post::detail

@@ -29,6 +29,7 @@
 #include "core/render/render.h"
 #include "fitting/animation/bvh.h"
 #include "fitting/animation/retarget.h"
+#include "fitting/avatar/motion_check.h"
 #include "fitting/hanim/hanim.h"
 #include "fitting/measure/measure.h"
 #include "fitting/post/post.h"
@@ -311,56 +312,20 @@ std::size_t flippedAgainst(const Mesh& a, const Mesh& reference) {
   return n;
 }
 
-struct Salsa {
-  std::optional<animation::Bvh> bvh;
-};
-
-// Frames of the salsa clip (every `step`-th) with triangles flipped against the generic body in the same
-// pose.
+// Frames of the salsa clip (every `step`-th) with triangles folded against the generic body in the same
+// pose (avatar::motionFolds, what every session's report checks with the export motion).
 Result<json> salsaCheck(const body::GenericBody& g, const avatar::FittedBody& f, const animation::Bvh& bvh,
                         std::size_t step) {
   const animation::Skeleton skel = animation::hanimSkeletonWithCentres(f.restJointCentres);
   STATION_ASSIGN_OR_RETURN(const animation::RetargetResult rt, animation::retargetBvh(bvh, {}, skel));
-  const std::vector<animation::SkinInfluence> infl = avatar::skinInfluences(g);
-  const animation::SkinBinding fb{f.restPositions, {}, infl, f.restJointCentres};
-  const animation::SkinBinding gbind{g.skin.positions, {}, infl, g.jointCentres};
-  const animation::Skeleton gskel = animation::hanimSkeleton();
-  std::size_t frames = 0, worst = 0, flippedFrames = 0, worstFrame = 0;
-  json worstBySegment = json::object();  // flipped triangles of the worst frame, by segment
-  std::vector<Eigen::Isometry3d> world;
-  animation::SkinnedVertices sa, sg;
-  for (std::size_t i = 0; i < rt.motion.frameCount; i += step) {
-    const animation::Pose mp{
-        std::vector<Eigen::Quaterniond>(rt.motion.frame(i).begin(), rt.motion.frame(i).end()),
-        rt.motion.rootTranslation[i]};
-    const animation::Pose pose = animation::poseForSkeleton(rt.motion, mp, skel);
-    animation::evaluatePose(skel, pose.rotations, pose.rootTranslation, world);
-    STATION_TRY(animation::skinLbs(fb, world, sa));
-    animation::evaluatePose(gskel, pose.rotations, pose.rootTranslation, world);
-    STATION_TRY(animation::skinLbs(gbind, world, sg));
-    Mesh ma, mg;
-    ma.positions = sa.positions;
-    ma.triangles = g.skin.triangles;
-    mg.positions = sg.positions;
-    mg.triangles = g.skin.triangles;
-    const std::size_t flipped = flippedAgainst(ma, mg);
-    if (flipped > worst) {
-      worstFrame = i;
-      worstBySegment = json::object();
-      for (std::size_t t = 0; t < ma.triangles.size(); ++t)
-        if (triangleNormal(ma, t).dot(triangleNormal(mg, t)) < 0) {
-          const std::string seg(hanim::joints()[g.triangleSegment[t]].segment);
-          worstBySegment[seg] = worstBySegment.value(seg, 0) + 1;
-        }
-    }
-    worst = std::max(worst, flipped);
-    if (flipped > 0) ++flippedFrames;
-    ++frames;
-  }
-  return json{{"frames_checked", frames},
-              {"frames_with_flips", flippedFrames},
-              {"max_flipped_triangles", worst},
-              {"worst_frame", worstFrame},
+  STATION_ASSIGN_OR_RETURN(const avatar::MotionFolds folds, avatar::motionFolds(g, f, rt.motion, step));
+  json worstBySegment = json::object();
+  for (const auto& [segment, n] : folds.worstBySegment)
+    worstBySegment[segment] = n;
+  return json{{"frames_checked", folds.framesChecked},
+              {"frames_with_flips", folds.framesWithFolds},
+              {"max_flipped_triangles", folds.worstFolded},
+              {"worst_frame", folds.worstFrame},
               {"worst_frame_by_segment", worstBySegment}};
 }
 

@@ -128,8 +128,16 @@ void checkReportHoldsTheDocumentedFields(const Session& s) {
   ASSERT_TRUE(tm.contains("stature") && tm.contains("waist_girth")) << tm.dump();
   EXPECT_NEAR(tm["stature"]["truth_m"].get<double>(), 1.70, 0.03) << "the built-in visitor is 1.70 m tall";
   EXPECT_LT(std::abs(tm["waist_girth"]["error_mm"].get<double>()), 25.0) << tm.dump();
+  // The animation check played the exported walk on the avatar: every frame, and the default-pose skin
+  // itself folds nowhere (post-processing untangled it).
+  const json& animation = report["animation"];
+  ASSERT_TRUE(animation.contains("frames_checked")) << animation.dump();
+  EXPECT_GT(animation["frames_checked"].get<int>(), 30);
+  EXPECT_EQ(animation["motion"], "builtin:walk-in-place");
+  EXPECT_EQ(report["fit"]["post"]["rest_folds"]["after"].get<int>(), 0) << report["fit"]["post"].dump();
   auto page = readFile(s.dir() / "report.html");
   ASSERT_TRUE(page);
+  EXPECT_NE(page->find("Animation check"), std::string::npos);
   EXPECT_NE(page->find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(page->find("Measurements"), std::string::npos);
   EXPECT_NE(page->find("inside leg length"), std::string::npos) << "the measurement table lists ISO names";

@@ -195,5 +195,65 @@ TEST(Post, SunkSolesAreLiftedOntoTheFloorAndNothingElseMoves) {
   EXPECT_EQ(report2->floorVerticesLifted, 0u);
 }
 
+// A bump 2 cm high on the front of the left thigh with skin slid over itself at its top (turned-over
+// triangles in the default pose, as photo-cloning leaves at the nape or the instep): post-processing turns
+// every triangle back, keeps the bump's height (the fold was sliding, not height) and moves nothing far off.
+TEST(Post, TurnedOverRestTrianglesAreUntangledAndTheSkinKeepsItsHeight) {
+  const body::GenericBody& g = generic();
+  avatar::FittedBody fitted = avatar::genericFitted(g);
+  const Vec3 centre(0.1, 0.65, 0.08);
+  std::size_t top = 0;
+  for (std::size_t v = 0; v < g.skin.positions.size(); ++v)
+    if (g.regions[v] == body::Region::kSkin &&
+        (g.skin.positions[v] - centre).norm() < (g.skin.positions[top] - centre).norm())
+      top = v;
+  const Vec3 apex = g.skin.positions[top];
+  auto height = [&](std::size_t v) {
+    return (fitted.restPositions[v] - g.skin.positions[v]).dot(g.skin.normals[v].cast<double>());
+  };
+  for (std::size_t v = 0; v < g.skin.positions.size(); ++v) {
+    const double d = (g.skin.positions[v] - apex).norm();
+    if (d < 0.05)
+      fitted.restPositions[v] += 0.02 * std::pow(1 - d / 0.05, 2) * g.skin.normals[v].cast<double>();
+  }
+  // Slide the apex 2.5 edge lengths sideways over its neighbours.
+  const std::vector<std::uint8_t> none =
+      turnedTriangles(g.skin.triangles, g.skin.positions, fitted.restPositions);
+  ASSERT_EQ(std::count(none.begin(), none.end(), 1), 0) << "the bump alone folds nothing";
+  fitted.restPositions[top] += Vec3(0.025, 0, 0);
+  const std::vector<std::uint8_t> folded =
+      turnedTriangles(g.skin.triangles, g.skin.positions, fitted.restPositions);
+  const auto turned = static_cast<std::size_t>(std::count(folded.begin(), folded.end(), 1));
+  ASSERT_GT(turned, 0u);
+  const std::vector<Vec3> before = fitted.restPositions;
+  PostOptions options;
+  options.correctJoints = false;
+  options.shoulderSpline = false;
+  auto report = postProcess(g, nullptr, options, fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  EXPECT_EQ(report->restFoldsBefore, turned);
+  EXPECT_EQ(report->restFoldsAfter, 0u);
+  EXPECT_GT(report->restVerticesUntangled, 0u);
+  EXPECT_TRUE(report->warnings.empty()) << report->warnings.front();
+  const std::vector<std::uint8_t> after =
+      turnedTriangles(g.skin.triangles, g.skin.positions, fitted.restPositions);
+  EXPECT_EQ(std::count(after.begin(), after.end(), 1), 0);
+  EXPECT_GT(height(top), 0.017) << "the bump keeps its height where the skin was untangled";
+  double far = 0;
+  for (std::size_t v = 0; v < g.skin.positions.size(); ++v)
+    if ((g.skin.positions[v] - apex).norm() > 0.12)
+      far = std::max(far, (fitted.restPositions[v] - before[v]).norm());
+  EXPECT_LT(far, 1e-12) << "skin away from the fold does not move";
+  // Off: the fold stays.
+  avatar::FittedBody kept = fitted;
+  kept.restPositions = before;
+  options.untangleRest = false;
+  auto off = postProcess(g, nullptr, options, kept);
+  ASSERT_TRUE(off);
+  const std::vector<std::uint8_t> still =
+      turnedTriangles(g.skin.triangles, g.skin.positions, kept.restPositions);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(still.begin(), still.end(), 1)), turned);
+}
+
 }  // namespace
 }  // namespace station::post

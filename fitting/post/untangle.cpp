@@ -1,0 +1,114 @@
+// Rest-shape untangling: triangles of the default-pose skin turned over against the generic body's.
+#include <algorithm>
+
+#include "fitting/post/post_internal.h"
+
+namespace station::post::detail {
+namespace {
+
+constexpr int kMaxRing = 8;       // the smoothed neighbourhood grows to this many edge rings
+constexpr int kIterations = 6;    // Jacobi steps (weight 0.5) per ring size
+constexpr int kStepsPerRing = 2;  // untangle steps at each ring size before it grows
+
+std::size_t countTurned(const std::vector<std::uint8_t>& turned) {
+  return static_cast<std::size_t>(std::count(turned.begin(), turned.end(), std::uint8_t{1}));
+}
+
+}  // namespace
+
+// The offset of the skin from the generic body (rest - generic) is smoothed around the turned triangles:
+// where it is smooth the skin has the generic body's local shape, which faces the right way. Only vertices
+// within a few edge rings of a fold move; the neighbourhood grows until no triangle is turned.
+void untangleRest(const body::GenericBody& generic, std::vector<Vec3>& rest, PostReport& report) {
+  const std::vector<Tri>& tris = generic.skin.triangles;
+  const std::vector<Vec3>& base = generic.skin.positions;
+  const std::size_t n = rest.size();
+  std::vector<std::uint8_t> turned = turnedTriangles(tris, base, rest);
+  report.restFoldsBefore = countTurned(turned);
+  report.restFoldsAfter = report.restFoldsBefore;
+  if (report.restFoldsBefore == 0) return;
+  const std::vector<std::vector<std::uint32_t>> nb = refine::vertexNeighbours(n, tris);
+  std::vector<Vec3> offset(n);
+  for (std::size_t v = 0; v < n; ++v)
+    offset[v] = rest[v] - base[v];
+  std::vector<std::uint8_t> moved(n, 0);
+  const std::vector<Vec3> original = rest;
+  for (int step = 0; step < kMaxRing * kStepsPerRing && report.restFoldsAfter > 0; ++step) {
+    const int core = 1 + step / kStepsPerRing;
+    std::vector<int> ring(n, -1);
+    std::vector<std::uint32_t> frontier;
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+      if (!turned[t]) continue;
+      for (int k = 0; k < 3; ++k)
+        if (ring[tris[t][k]] < 0) {
+          ring[tris[t][k]] = 0;
+          frontier.push_back(tris[t][k]);
+        }
+    }
+    std::vector<std::uint32_t> inside = frontier;
+    for (int r = 1; r <= core; ++r) {
+      std::vector<std::uint32_t> next;
+      for (std::uint32_t v : frontier)
+        for (std::uint32_t u : nb[v])
+          if (ring[u] < 0) {
+            ring[u] = r;
+            next.push_back(u);
+          }
+      inside.insert(inside.end(), next.begin(), next.end());
+      frontier.swap(next);
+    }
+    for (int it = 0; it < kIterations; ++it) {
+      std::vector<Vec3> next = offset;
+      for (std::uint32_t v : inside) {
+        if (nb[v].empty()) continue;
+        Vec3 sum = Vec3::Zero();
+        for (std::uint32_t u : nb[v])
+          sum += offset[u];
+        next[v] = 0.5 * offset[v] + 0.5 * sum / static_cast<double>(nb[v].size());
+      }
+      offset.swap(next);
+    }
+    for (std::uint32_t v : inside) {
+      moved[v] = 1;
+      rest[v] = base[v] + offset[v];
+    }
+    turned = turnedTriangles(tris, base, rest);
+    report.restFoldsAfter = countTurned(turned);
+  }
+  // The smoothing flattened the skin's height too (a neck or a crotch loses up to 3 cm); the fold was the
+  // skin sliding over itself. Moved vertices take their height above the generic surface (the offset along
+  // the generic normal) back, except where that turns a triangle over again.
+  const std::vector<Vec3> untangled = rest;
+  std::vector<std::uint8_t> keep(n, 0);  // 1: stays at its untangled place
+  for (int pass = 0; pass < 8; ++pass) {
+    for (std::size_t v = 0; v < n; ++v) {
+      if (!moved[v] || keep[v]) continue;
+      const Vec3 normal = generic.skin.normals[v].cast<double>();
+      const Vec3 before = original[v] - base[v];
+      const Vec3 now = untangled[v] - base[v];
+      rest[v] = untangled[v] + (before - now).dot(normal) * normal;
+    }
+    const std::vector<std::uint8_t> again = turnedTriangles(tris, base, rest);
+    std::size_t reverted = 0;
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+      if (!again[t]) continue;
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t v = tris[t][k];
+        if (moved[v] && !keep[v]) {
+          keep[v] = 1;
+          rest[v] = untangled[v];
+          ++reverted;
+        }
+      }
+    }
+    if (reverted == 0) break;
+  }
+  turned = turnedTriangles(tris, base, rest);
+  report.restFoldsAfter = countTurned(turned);
+  report.restVerticesUntangled = static_cast<std::size_t>(std::count(moved.begin(), moved.end(), 1));
+  if (report.restFoldsAfter > 0)
+    report.warnings.push_back(std::to_string(report.restFoldsAfter) +
+                              " triangles of the default-pose skin stay turned over after untangling");
+}
+
+}  // namespace station::post::detail
