@@ -53,6 +53,7 @@ def run_one(station, config, sessions, sets):
         "refine_ms": fit.get("refine", {}).get("ms", {}).get("total"),
         "fit_s": fit.get("seconds"),
         "rest_folds": fit.get("post", {}).get("rest_folds"),
+        "motion_folds": fit.get("post", {}).get("motion_folds"),
         "animation": {k: v for k, v in (report.get("animation") or {}).items() if k != "worst_frame_triangles"},
         "warnings": report.get("warnings", []),
     }

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -25,11 +26,33 @@ struct MotionFolds {
   std::size_t worstFrame = 0;                         // index of that frame in the clip (0 when none folds)
   std::map<std::string, std::size_t> worstBySegment;  // folded triangles of the worst frame by segment
   std::vector<std::uint32_t> worstTriangles;          // and their indices (generic body triangles)
+  std::vector<std::uint32_t> framesFolding;           // per triangle: frames in which it folds
 };
 
-// Plays every `step`-th frame (step >= 1) of `motion` (joints by H-Anim name, as retargetBvh and the
-// built-in walk give them) on `fitted` and on `generic` and counts the avatar's folds. Errors name a bad
-// step, an invalid motion or an avatar whose sizes do not match the structure.
+// One clip checked again and again on one avatar skeleton while its skin changes (post-processing's
+// untangling): the joint transforms of both bodies and, with `keepGeneric`, the posed generic body's
+// triangle normals (12 bytes per triangle and frame) are computed once.
+class MotionFoldCheck {
+ public:
+  // Every `step`-th frame (step >= 1) of `motion` (joints by H-Anim name, as retargetBvh and the built-in
+  // walk give them) on an avatar with these rest joint centres. Errors name a bad step or motion.
+  static Result<MotionFoldCheck> prepare(const body::GenericBody& generic,
+                                         std::span<const Vec3> avatarCentres, const animation::Motion& motion,
+                                         std::size_t step, bool keepGeneric);
+  // The folds of the avatar skin `restPositions` (one per generic vertex).
+  Result<MotionFolds> run(std::span<const Vec3> restPositions) const;
+
+ private:
+  const body::GenericBody* generic_ = nullptr;
+  std::vector<Vec3> avatarCentres_;
+  std::vector<std::size_t> frames_;  // clip frame index of each checked frame
+  std::vector<std::vector<Eigen::Isometry3d>> avatarWorld_, genericWorld_;  // per checked frame
+  std::vector<std::vector<Eigen::Vector3f>> genericNormals_;                // per checked frame (keepGeneric)
+  std::vector<animation::SkinInfluence> influences_;
+};
+
+// Plays every `step`-th frame of `motion` on `fitted` and on `generic` and counts the avatar's folds (one
+// MotionFoldCheck run). Errors name a bad step, an invalid motion or an avatar whose sizes do not match.
 Result<MotionFolds> motionFolds(const body::GenericBody& generic, const FittedBody& fitted,
                                 const animation::Motion& motion, std::size_t step = 1);
 

@@ -116,6 +116,7 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
   // Last: no triangle of the default-pose skin (what every export carries) faces the wrong way, whichever
   // stage (photo-cloning, refinement, the joint moves above) turned it.
   if (options.untangleRest) detail::untangleRest(generic, fitted.restPositions, report);
+  if (options.untangleMotion) STATION_TRY(detail::untangleInMotion(generic, fitted, report));
   STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> after, avatar::capturePositions(generic, fitted));
   report.seamGapMax = std::max(seamGap(generic, after, &report.seamMismatches),
                                seamGap(generic, fitted.restPositions, nullptr));
@@ -144,6 +145,9 @@ std::string postReportJson(const PostReport& r) {
   j["rest_folds"] = {{"before", r.restFoldsBefore},
                      {"after", r.restFoldsAfter},
                      {"vertices_untangled", r.restVerticesUntangled}};
+  j["motion_folds"] = {{"before", r.motionFoldsBefore},
+                       {"after", r.motionFoldsAfter},
+                       {"vertices_untangled", r.motionVerticesUntangled}};
   j["skin_drift_max_m"] = r.skinDriftMax;
   j["ms"] = r.ms;
   j["warnings"] = r.warnings;

@@ -30,6 +30,7 @@ struct PostOptions {
   bool floorContact = true;            // no skin below the floor: soles that sank under it are lifted onto it
   double floorHeight = 0;              // the standing surface's height in the capture (world) frame (m)
   bool untangleRest = true;            // straighten default-pose triangles turned over against the generic's
+  bool untangleMotion = true;          // straighten triangles only the avatar folds in the built-in walk
 };
 
 // What post-processing found and did.
@@ -55,6 +56,9 @@ struct PostReport {
   std::size_t restFoldsBefore = 0;        // default-pose triangles turned against the generic's, before ...
   std::size_t restFoldsAfter = 0;         // ... and after untangling (0 unless a warning says otherwise)
   std::size_t restVerticesUntangled = 0;  // vertices the untangling moved
+  std::size_t motionFoldsBefore = 0;        // most triangles only the avatar folds in a frame of the walk ...
+  std::size_t motionFoldsAfter = 0;         // ... after untangling in motion
+  std::size_t motionVerticesUntangled = 0;  // vertices that untangling moved
   std::size_t foldsUndone = 0;    // triangles a step would have flipped (their corners reverted)
   double skinDriftMax = 0;        // largest skin movement caused by the joint moves (m), ~1e-12
   double ms = 0;                  // time taken

@@ -34,4 +34,8 @@ void liftOntoFloor(const PostOptions& options, std::vector<Vec3>& positions, Pos
 // warning if any stay turned).
 void untangleRest(const body::GenericBody& generic, std::vector<Vec3>& rest, PostReport& report);
 
+// Straightens triangles the avatar folds (and the generic body does not) while playing the built-in walk: the
+// offset from the generic body is smoothed in growing rings around them. The default pose stays fold-free.
+Status untangleInMotion(const body::GenericBody& generic, avatar::FittedBody& fitted, PostReport& report);
+
 }  // namespace station::post::detail

@@ -1,17 +1,73 @@
-// Rest-shape untangling: triangles of the default-pose skin turned over against the generic body's.
+// Untangling: triangles of the default-pose skin turned over against the generic body's, and triangles the
+// avatar folds in motion where the generic body does not.
 #include <algorithm>
 
+#include "fitting/animation/default_motion.h"
+#include "fitting/avatar/motion_check.h"
 #include "fitting/post/post_internal.h"
 
 namespace station::post::detail {
 namespace {
 
-constexpr int kMaxRing = 8;       // the smoothed neighbourhood grows to this many edge rings
-constexpr int kIterations = 6;    // Jacobi steps (weight 0.5) per ring size
-constexpr int kStepsPerRing = 2;  // untangle steps at each ring size before it grows
+constexpr int kMaxRing = 8;       // the smoothed neighbourhood of a rest fold grows to this many edge rings
+constexpr int kIterations = 6;    // Jacobi steps (weight 0.5) per smoothing step
+constexpr int kStepsPerRing = 2;  // smoothing steps at each ring size before it grows
+constexpr int kMotionSteps = 6;   // smoothing steps against folds in motion (rings 1, 1, 2, 2, 3, 3)
+constexpr std::size_t kMotionFrameStep = 4;  // every fourth frame of the walk is checked
 
 std::size_t countTurned(const std::vector<std::uint8_t>& turned) {
   return static_cast<std::size_t>(std::count(turned.begin(), turned.end(), std::uint8_t{1}));
+}
+
+// Smooths the offset (rest - generic) over the vertices within `rings` edge rings of the marked triangles;
+// marks the vertices it moved in `moved`.
+void smoothAround(const body::GenericBody& generic, const std::vector<std::vector<std::uint32_t>>& nb,
+                  const std::vector<std::uint8_t>& marked, int rings, std::vector<Vec3>& rest,
+                  std::vector<std::uint8_t>& moved, const std::vector<std::uint8_t>* pinned = nullptr) {
+  const std::vector<Tri>& tris = generic.skin.triangles;
+  const std::vector<Vec3>& base = generic.skin.positions;
+  const std::size_t n = rest.size();
+  std::vector<int> ring(n, -1);
+  std::vector<std::uint32_t> frontier;
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    if (!marked[t]) continue;
+    for (int k = 0; k < 3; ++k)
+      if (ring[tris[t][k]] < 0) {
+        ring[tris[t][k]] = 0;
+        frontier.push_back(tris[t][k]);
+      }
+  }
+  std::vector<std::uint32_t> inside;
+  for (int r = 1; r <= rings; ++r) {
+    std::vector<std::uint32_t> next;
+    for (std::uint32_t v : frontier)
+      for (std::uint32_t u : nb[v])
+        if (ring[u] < 0) {
+          ring[u] = r;
+          next.push_back(u);
+        }
+    frontier.swap(next);
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    if (ring[v] >= 0 && !(pinned && (*pinned)[v])) inside.push_back(static_cast<std::uint32_t>(v));
+  std::vector<Vec3> offset(n);
+  for (std::size_t v = 0; v < n; ++v)
+    offset[v] = rest[v] - base[v];
+  for (int it = 0; it < kIterations; ++it) {
+    std::vector<Vec3> next = offset;
+    for (std::uint32_t v : inside) {
+      if (nb[v].empty()) continue;
+      Vec3 sum = Vec3::Zero();
+      for (std::uint32_t u : nb[v])
+        sum += offset[u];
+      next[v] = 0.5 * offset[v] + 0.5 * sum / static_cast<double>(nb[v].size());
+    }
+    offset.swap(next);
+  }
+  for (std::uint32_t v : inside) {
+    moved[v] = 1;
+    rest[v] = base[v] + offset[v];
+  }
 }
 
 }  // namespace
@@ -28,50 +84,10 @@ void untangleRest(const body::GenericBody& generic, std::vector<Vec3>& rest, Pos
   report.restFoldsAfter = report.restFoldsBefore;
   if (report.restFoldsBefore == 0) return;
   const std::vector<std::vector<std::uint32_t>> nb = refine::vertexNeighbours(n, tris);
-  std::vector<Vec3> offset(n);
-  for (std::size_t v = 0; v < n; ++v)
-    offset[v] = rest[v] - base[v];
   std::vector<std::uint8_t> moved(n, 0);
   const std::vector<Vec3> original = rest;
   for (int step = 0; step < kMaxRing * kStepsPerRing && report.restFoldsAfter > 0; ++step) {
-    const int core = 1 + step / kStepsPerRing;
-    std::vector<int> ring(n, -1);
-    std::vector<std::uint32_t> frontier;
-    for (std::size_t t = 0; t < tris.size(); ++t) {
-      if (!turned[t]) continue;
-      for (int k = 0; k < 3; ++k)
-        if (ring[tris[t][k]] < 0) {
-          ring[tris[t][k]] = 0;
-          frontier.push_back(tris[t][k]);
-        }
-    }
-    std::vector<std::uint32_t> inside = frontier;
-    for (int r = 1; r <= core; ++r) {
-      std::vector<std::uint32_t> next;
-      for (std::uint32_t v : frontier)
-        for (std::uint32_t u : nb[v])
-          if (ring[u] < 0) {
-            ring[u] = r;
-            next.push_back(u);
-          }
-      inside.insert(inside.end(), next.begin(), next.end());
-      frontier.swap(next);
-    }
-    for (int it = 0; it < kIterations; ++it) {
-      std::vector<Vec3> next = offset;
-      for (std::uint32_t v : inside) {
-        if (nb[v].empty()) continue;
-        Vec3 sum = Vec3::Zero();
-        for (std::uint32_t u : nb[v])
-          sum += offset[u];
-        next[v] = 0.5 * offset[v] + 0.5 * sum / static_cast<double>(nb[v].size());
-      }
-      offset.swap(next);
-    }
-    for (std::uint32_t v : inside) {
-      moved[v] = 1;
-      rest[v] = base[v] + offset[v];
-    }
+    smoothAround(generic, nb, turned, 1 + step / kStepsPerRing, rest, moved);
     turned = turnedTriangles(tris, base, rest);
     report.restFoldsAfter = countTurned(turned);
   }
@@ -109,6 +125,53 @@ void untangleRest(const body::GenericBody& generic, std::vector<Vec3>& rest, Pos
   if (report.restFoldsAfter > 0)
     report.warnings.push_back(std::to_string(report.restFoldsAfter) +
                               " triangles of the default-pose skin stay turned over after untangling");
+}
+
+// The built-in walk played on the avatar and the generic body (avatar::motionFolds); the offset is smoothed
+// around every triangle only the avatar folds in some frame, in growing rings, until none does. Skin on the
+// scan stays where it is (it is the visitor's shape; the smoothing takes it as the boundary), and the rest
+// shape must not turn over for it: the corners of a triangle a step turns over in the default pose (and
+// their neighbours) keep their place.
+Status untangleInMotion(const body::GenericBody& generic, avatar::FittedBody& fitted, PostReport& report) {
+  static const Result<animation::Motion> walk = animation::defaultMotion();
+  if (!walk) return walk.error();
+  const std::vector<Tri>& tris = generic.skin.triangles;
+  const std::vector<std::vector<std::uint32_t>> nb =
+      refine::vertexNeighbours(fitted.restPositions.size(), tris);
+  const std::size_t n = fitted.restPositions.size();
+  std::vector<std::uint8_t> moved(n, 0), pinned(n, 0);
+  for (std::size_t v = 0; v < n; ++v)
+    pinned[v] = fitted.provenance[v] == avatar::Provenance::kScan ? 1 : 0;
+  STATION_ASSIGN_OR_RETURN(
+      const avatar::MotionFoldCheck check,
+      avatar::MotionFoldCheck::prepare(generic, fitted.restJointCentres, *walk, kMotionFrameStep, true));
+  for (int step = 0;; ++step) {
+    STATION_ASSIGN_OR_RETURN(const avatar::MotionFolds folds, check.run(fitted.restPositions));
+    if (step == 0) report.motionFoldsBefore = folds.worstFolded;
+    report.motionFoldsAfter = folds.worstFolded;
+    if (folds.worstFolded == 0 || step == kMotionSteps) break;
+    std::vector<std::uint8_t> marked(tris.size(), 0);
+    for (std::size_t t = 0; t < tris.size(); ++t)
+      marked[t] = folds.framesFolding[t] > 0 ? 1 : 0;
+    std::vector<Vec3> rest = fitted.restPositions;
+    smoothAround(generic, nb, marked, 1 + step / 2, rest, moved, &pinned);
+    for (int pass = 0; pass < 4; ++pass) {
+      const std::vector<std::uint8_t> turned = turnedTriangles(tris, generic.skin.positions, rest);
+      if (countTurned(turned) == 0) break;
+      for (std::size_t t = 0; t < tris.size(); ++t)
+        if (turned[t])
+          for (int k = 0; k < 3; ++k) {
+            const std::uint32_t v = tris[t][k];
+            rest[v] = fitted.restPositions[v];
+            for (std::uint32_t u : nb[v])
+              rest[u] = fitted.restPositions[u];
+          }
+    }
+    if (countTurned(turnedTriangles(tris, generic.skin.positions, rest)) > 0) break;
+    fitted.restPositions = std::move(rest);
+  }
+  report.motionVerticesUntangled = static_cast<std::size_t>(std::count(moved.begin(), moved.end(), 1));
+  return {};
 }
 
 }  // namespace station::post::detail

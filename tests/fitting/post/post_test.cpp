@@ -248,11 +248,59 @@ TEST(Post, TurnedOverRestTrianglesAreUntangledAndTheSkinKeepsItsHeight) {
   avatar::FittedBody kept = fitted;
   kept.restPositions = before;
   options.untangleRest = false;
+  options.untangleMotion = false;
   auto off = postProcess(g, nullptr, options, kept);
   ASSERT_TRUE(off);
   const std::vector<std::uint8_t> still =
       turnedTriangles(g.skin.triangles, g.skin.positions, kept.restPositions);
   EXPECT_EQ(static_cast<std::size_t>(std::count(still.begin(), still.end(), 1)), turned);
+}
+
+// Skin squeezed together behind the left knee (nothing turned over standing, but the walk's knee bend
+// folds it where the generic body does not fold): post-processing smooths it until the walk folds nothing,
+// leaving skin on the scan and far from the knee where it was.
+TEST(Post, SkinTheWalkFoldsIsUntangledInMotion) {
+  const body::GenericBody& g = generic();
+  avatar::FittedBody fitted = avatar::genericFitted(g);
+  const Vec3 knee = g.jointCentres[joint("l_knee")];
+  for (std::size_t v = 0; v < g.skin.positions.size(); ++v) {
+    const Vec3 p = g.skin.positions[v];
+    const double dy = p.y() - knee.y();
+    if (p.z() < knee.z() && std::abs(p.x() - knee.x()) < 0.08 && std::abs(dy) < 0.05)
+      fitted.restPositions[v].y() = knee.y() + dy * (0.3 + 0.7 * std::abs(dy) / 0.05) * 0.4;
+  }
+  // Keep the shin's skin on the "scan": those vertices must not move.
+  for (std::size_t v = 0; v < g.skin.positions.size(); ++v)
+    if (g.skin.positions[v].y() < knee.y() - 0.12) fitted.provenance[v] = avatar::Provenance::kScan;
+  const std::vector<std::uint8_t> rest =
+      turnedTriangles(g.skin.triangles, g.skin.positions, fitted.restPositions);
+  ASSERT_EQ(std::count(rest.begin(), rest.end(), 1), 0) << "nothing is turned over standing";
+  const std::vector<Vec3> before = fitted.restPositions;
+  PostOptions options;
+  options.correctJoints = false;
+  options.shoulderSpline = false;
+  options.untangleMotion = false;
+  avatar::FittedBody kept = fitted;
+  auto off = postProcess(g, nullptr, options, kept);
+  ASSERT_TRUE(off);
+  EXPECT_EQ(off->motionFoldsBefore, 0u) << "not measured when off";
+  options.untangleMotion = true;
+  auto report = postProcess(g, nullptr, options, fitted);
+  ASSERT_TRUE(report) << report.error().toString();
+  EXPECT_GT(report->motionFoldsBefore, 5u) << "the squeezed skin folds when the knee bends";
+  EXPECT_EQ(report->motionFoldsAfter, 0u);
+  EXPECT_GT(report->motionVerticesUntangled, 0u);
+  const std::vector<std::uint8_t> now =
+      turnedTriangles(g.skin.triangles, g.skin.positions, fitted.restPositions);
+  EXPECT_EQ(std::count(now.begin(), now.end(), 1), 0) << "and nothing turns over standing";
+  double onScan = 0, far = 0;
+  for (std::size_t v = 0; v < g.skin.positions.size(); ++v) {
+    const double d = (fitted.restPositions[v] - before[v]).norm();
+    if (fitted.provenance[v] == avatar::Provenance::kScan) onScan = std::max(onScan, d);
+    if ((g.skin.positions[v] - knee).norm() > 0.25) far = std::max(far, d);
+  }
+  EXPECT_EQ(onScan, 0.0) << "skin on the scan stays";
+  EXPECT_EQ(far, 0.0) << "skin away from the knee stays";
 }
 
 }  // namespace
