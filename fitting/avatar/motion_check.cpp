@@ -2,6 +2,7 @@
 #include "fitting/avatar/motion_check.h"
 
 #include "core/mesh.h"
+#include "core/parallel.h"
 #include "fitting/hanim/hanim.h"
 
 namespace station::avatar {
@@ -64,22 +65,34 @@ Result<MotionFolds> MotionFoldCheck::run(std::span<const Vec3> restPositions) co
   const std::vector<Tri>& tris = generic.skin.triangles;
   const animation::SkinBinding avatarBinding{restPositions, {}, influences_, avatarCentres_};
   const animation::SkinBinding genericBinding{generic.skin.positions, {}, influences_, generic.jointCentres};
+  // Frames are independent: each worker skins its own, then the counts are merged in frame order.
+  const std::size_t frames = frames_.size();
+  std::vector<std::vector<std::uint8_t>> folded(frames);
+  std::vector<Status> status(frames);
+  parallelFor(frames, 1, [&](std::size_t begin, std::size_t end) {
+    animation::SkinnedVertices avatarPosed, genericPosed;
+    for (std::size_t i = begin; i < end; ++i) {
+      status[i] = animation::skinLbs(avatarBinding, avatarWorld_[i], avatarPosed);
+      if (status[i] && genericNormals_.empty())
+        status[i] = animation::skinLbs(genericBinding, genericWorld_[i], genericPosed);
+      if (!status[i]) continue;
+      folded[i].resize(tris.size());
+      for (std::size_t t = 0; t < tris.size(); ++t) {
+        const Eigen::Vector3f g =
+            genericNormals_.empty() ? normalOf(genericPosed.positions, tris[t]) : genericNormals_[i][t];
+        // Folded: facing more than 90 degrees away (a degenerate triangle of either body is not).
+        folded[i][t] = normalOf(avatarPosed.positions, tris[t]).dot(g) < 0 ? 1 : 0;
+      }
+    }
+  });
   MotionFolds out;
   out.framesFolding.assign(tris.size(), 0);
-  animation::SkinnedVertices avatarPosed, genericPosed;
-  std::vector<std::uint8_t> folded(tris.size());
-  for (std::size_t i = 0; i < frames_.size(); ++i) {
-    STATION_TRY(animation::skinLbs(avatarBinding, avatarWorld_[i], avatarPosed));
-    if (genericNormals_.empty())
-      STATION_TRY(animation::skinLbs(genericBinding, genericWorld_[i], genericPosed));
+  for (std::size_t i = 0; i < frames; ++i) {
+    STATION_TRY(status[i]);
     std::size_t count = 0;
     for (std::size_t t = 0; t < tris.size(); ++t) {
-      const Eigen::Vector3f g =
-          genericNormals_.empty() ? normalOf(genericPosed.positions, tris[t]) : genericNormals_[i][t];
-      // Folded: facing more than 90 degrees away (a degenerate triangle of either body is not).
-      folded[t] = normalOf(avatarPosed.positions, tris[t]).dot(g) < 0 ? 1 : 0;
-      count += folded[t];
-      out.framesFolding[t] += folded[t];
+      count += folded[i][t];
+      out.framesFolding[t] += folded[i][t];
     }
     ++out.framesChecked;
     out.totalFolded += count;
@@ -89,8 +102,8 @@ Result<MotionFolds> MotionFoldCheck::run(std::span<const Vec3> restPositions) co
       out.worstFrame = frames_[i];
       out.worstBySegment.clear();
       out.worstTriangles.clear();
-      for (std::size_t t = 0; t < folded.size(); ++t) {
-        if (!folded[t]) continue;
+      for (std::size_t t = 0; t < tris.size(); ++t) {
+        if (!folded[i][t]) continue;
         ++out.worstBySegment[std::string(hanim::joints()[generic.triangleSegment[t]].segment)];
         out.worstTriangles.push_back(static_cast<std::uint32_t>(t));
       }

@@ -9,11 +9,11 @@
 namespace station::post::detail {
 namespace {
 
-constexpr int kMaxRing = 8;       // the smoothed neighbourhood of a rest fold grows to this many edge rings
-constexpr int kIterations = 6;    // Jacobi steps (weight 0.5) per smoothing step
-constexpr int kStepsPerRing = 2;  // smoothing steps at each ring size before it grows
-constexpr int kMotionSteps = 6;   // smoothing steps against folds in motion (rings 1, 1, 2, 2, 3, 3)
-constexpr std::size_t kMotionFrameStep = 4;  // every fourth frame of the walk is checked
+constexpr int kMaxRing = 8;        // the smoothed neighbourhood of a rest fold grows to this many edge rings
+constexpr int kIterations = 6;     // Jacobi steps (weight 0.5) per smoothing step
+constexpr int kStepsPerRing = 2;   // smoothing steps at each ring size before it grows
+constexpr int kMotionSteps = 6;    // smoothing steps against folds in motion (rings 1, 1, 2, 2, 3, 3)
+constexpr double kMotionFps = 10;  // one step cycle of the walk at 10 frames per second is checked
 
 std::size_t countTurned(const std::vector<std::uint8_t>& turned) {
   return static_cast<std::size_t>(std::count(turned.begin(), turned.end(), std::uint8_t{1}));
@@ -133,7 +133,12 @@ void untangleRest(const body::GenericBody& generic, std::vector<Vec3>& rest, Pos
 // shape must not turn over for it: the corners of a triangle a step turns over in the default pose (and
 // their neighbours) keep their place.
 Status untangleInMotion(const body::GenericBody& generic, avatar::FittedBody& fitted, PostReport& report) {
-  static const Result<animation::Motion> walk = animation::defaultMotion();
+  static const Result<animation::Motion> walk = [] {
+    animation::DefaultMotionOptions options;
+    options.fps = kMotionFps;
+    options.cycles = 1;
+    return animation::defaultMotion(options);
+  }();
   if (!walk) return walk.error();
   const std::vector<Tri>& tris = generic.skin.triangles;
   const std::vector<std::vector<std::uint32_t>> nb =
@@ -144,7 +149,7 @@ Status untangleInMotion(const body::GenericBody& generic, avatar::FittedBody& fi
     pinned[v] = fitted.provenance[v] == avatar::Provenance::kScan ? 1 : 0;
   STATION_ASSIGN_OR_RETURN(
       const avatar::MotionFoldCheck check,
-      avatar::MotionFoldCheck::prepare(generic, fitted.restJointCentres, *walk, kMotionFrameStep, true));
+      avatar::MotionFoldCheck::prepare(generic, fitted.restJointCentres, *walk, 1, true));
   for (int step = 0;; ++step) {
     STATION_ASSIGN_OR_RETURN(const avatar::MotionFolds folds, check.run(fitted.restPositions));
     if (step == 0) report.motionFoldsBefore = folds.worstFolded;
