@@ -23,7 +23,8 @@ std::size_t countTurned(const std::vector<std::uint8_t>& turned) {
 // marks the vertices it moved in `moved`.
 void smoothAround(const body::GenericBody& generic, const std::vector<std::vector<std::uint32_t>>& nb,
                   const std::vector<std::uint8_t>& marked, int rings, std::vector<Vec3>& rest,
-                  std::vector<std::uint8_t>& moved, const std::vector<std::uint8_t>* pinned = nullptr) {
+                  std::vector<std::uint8_t>& moved, const std::vector<std::uint8_t>* pinned = nullptr,
+                  const std::vector<Vec3f>* slideNormals = nullptr) {
   const std::vector<Tri>& tris = generic.skin.triangles;
   const std::vector<Vec3>& base = generic.skin.positions;
   const std::size_t n = rest.size();
@@ -49,7 +50,8 @@ void smoothAround(const body::GenericBody& generic, const std::vector<std::vecto
     frontier.swap(next);
   }
   for (std::size_t v = 0; v < n; ++v)
-    if (ring[v] >= 0 && !(pinned && (*pinned)[v])) inside.push_back(static_cast<std::uint32_t>(v));
+    if (ring[v] >= 0 && !(pinned && (*pinned)[v] && !slideNormals))
+      inside.push_back(static_cast<std::uint32_t>(v));
   std::vector<Vec3> offset(n);
   for (std::size_t v = 0; v < n; ++v)
     offset[v] = rest[v] - base[v];
@@ -60,7 +62,12 @@ void smoothAround(const body::GenericBody& generic, const std::vector<std::vecto
       Vec3 sum = Vec3::Zero();
       for (std::uint32_t u : nb[v])
         sum += offset[u];
-      next[v] = 0.5 * offset[v] + 0.5 * sum / static_cast<double>(nb[v].size());
+      Vec3 step = 0.5 * (sum / static_cast<double>(nb[v].size()) - offset[v]);
+      if (pinned && (*pinned)[v]) {  // slides along its surface only
+        const Vec3 normal = (*slideNormals)[v].cast<double>();
+        step -= step.dot(normal) * normal;
+      }
+      next[v] = offset[v] + step;
     }
     offset.swap(next);
   }
@@ -129,8 +136,8 @@ void untangleRest(const body::GenericBody& generic, std::vector<Vec3>& rest, Pos
 
 // The built-in walk played on the avatar and the generic body (avatar::motionFolds); the offset is smoothed
 // around every triangle only the avatar folds in some frame, in growing rings, until none does. Skin on the
-// scan stays where it is (it is the visitor's shape; the smoothing takes it as the boundary), and the rest
-// shape must not turn over for it: the corners of a triangle a step turns over in the default pose (and
+// scan only slides along its surface (the fold there is vertices crowding, the surface is the visitor's:
+// the normal part of its smoothing step is dropped), and the rest shape must not turn over for it: the corners of a triangle a step turns over in the default pose (and
 // their neighbours) keep their place.
 Status untangleInMotion(const body::GenericBody& generic, avatar::FittedBody& fitted, PostReport& report) {
   static const Result<animation::Motion> walk = [] {
@@ -159,7 +166,11 @@ Status untangleInMotion(const body::GenericBody& generic, avatar::FittedBody& fi
     for (std::size_t t = 0; t < tris.size(); ++t)
       marked[t] = folds.framesFolding[t] > 0 ? 1 : 0;
     std::vector<Vec3> rest = fitted.restPositions;
-    smoothAround(generic, nb, marked, 1 + step / 2, rest, moved, &pinned);
+    Mesh skin;
+    skin.positions = rest;
+    skin.triangles = tris;
+    const std::vector<Vec3f> normals = computeVertexNormals(skin);
+    smoothAround(generic, nb, marked, 1 + step / 2, rest, moved, &pinned, &normals);
     for (int pass = 0; pass < 4; ++pass) {
       const std::vector<std::uint8_t> turned = turnedTriangles(tris, generic.skin.positions, rest);
       if (countTurned(turned) == 0) break;

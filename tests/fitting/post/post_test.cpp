@@ -257,8 +257,8 @@ TEST(Post, TurnedOverRestTrianglesAreUntangledAndTheSkinKeepsItsHeight) {
 }
 
 // Skin squeezed together behind the left knee (nothing turned over standing, but the walk's knee bend
-// folds it where the generic body does not fold): post-processing smooths it until the walk folds nothing,
-// leaving skin on the scan and far from the knee where it was.
+// folds it where the generic body does not fold): post-processing smooths it until the walk folds nothing;
+// skin on the scan (here: below the knee) only slides along its surface, skin far from the knee stays.
 TEST(Post, SkinTheWalkFoldsIsUntangledInMotion) {
   const body::GenericBody& g = generic();
   avatar::FittedBody fitted = avatar::genericFitted(g);
@@ -269,9 +269,9 @@ TEST(Post, SkinTheWalkFoldsIsUntangledInMotion) {
     if (p.z() < knee.z() && std::abs(p.x() - knee.x()) < 0.08 && std::abs(dy) < 0.05)
       fitted.restPositions[v].y() = knee.y() + dy * (0.3 + 0.7 * std::abs(dy) / 0.05) * 0.4;
   }
-  // Keep the shin's skin on the "scan": those vertices must not move.
+  // The shin's skin is on the "scan".
   for (std::size_t v = 0; v < g.skin.positions.size(); ++v)
-    if (g.skin.positions[v].y() < knee.y() - 0.12) fitted.provenance[v] = avatar::Provenance::kScan;
+    if (g.skin.positions[v].y() < knee.y() - 0.01) fitted.provenance[v] = avatar::Provenance::kScan;
   const std::vector<std::uint8_t> rest =
       turnedTriangles(g.skin.triangles, g.skin.positions, fitted.restPositions);
   ASSERT_EQ(std::count(rest.begin(), rest.end(), 1), 0) << "nothing is turned over standing";
@@ -293,13 +293,17 @@ TEST(Post, SkinTheWalkFoldsIsUntangledInMotion) {
   const std::vector<std::uint8_t> now =
       turnedTriangles(g.skin.triangles, g.skin.positions, fitted.restPositions);
   EXPECT_EQ(std::count(now.begin(), now.end(), 1), 0) << "and nothing turns over standing";
-  double onScan = 0, far = 0;
+  double slid = 0, offSurface = 0, far = 0;
   for (std::size_t v = 0; v < g.skin.positions.size(); ++v) {
-    const double d = (fitted.restPositions[v] - before[v]).norm();
-    if (fitted.provenance[v] == avatar::Provenance::kScan) onScan = std::max(onScan, d);
-    if ((g.skin.positions[v] - knee).norm() > 0.25) far = std::max(far, d);
+    const Vec3 d = fitted.restPositions[v] - before[v];
+    if (fitted.provenance[v] == avatar::Provenance::kScan) {
+      slid = std::max(slid, d.norm());
+      offSurface = std::max(offSurface, std::abs(d.dot(g.skin.normals[v].cast<double>())));
+    }
+    if ((g.skin.positions[v] - knee).norm() > 0.25) far = std::max(far, d.norm());
   }
-  EXPECT_EQ(onScan, 0.0) << "skin on the scan stays";
+  EXPECT_GT(slid, 0.001) << "skin on the scan slides to untangle";
+  EXPECT_LT(offSurface, 0.0015) << "along its surface";
   EXPECT_EQ(far, 0.0) << "skin away from the knee stays";
 }
 
