@@ -4,6 +4,7 @@
 
 #include "fitting/animation/default_motion.h"
 #include "fitting/avatar/motion_check.h"
+#include "fitting/hanim/hanim.h"
 #include "fitting/post/post_internal.h"
 
 namespace station::post::detail {
@@ -77,6 +78,51 @@ void smoothAround(const body::GenericBody& generic, const std::vector<std::vecto
   }
 }
 
+// The poses the untangling in motion plays: one walk cycle, then a range of motion beyond the walk's (deep
+// elbow and knee bends, arms raised, the head nodding and turning, the trunk bending, the wrists and ankles
+// flexed), each pose a frame.
+Result<animation::Motion> untanglePoses() {
+  animation::DefaultMotionOptions options;
+  options.fps = kMotionFps;
+  options.cycles = 1;
+  STATION_ASSIGN_OR_RETURN(animation::Motion walk, animation::defaultMotion(options));
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  const Vec3 x = Vec3::UnitX(), y = Vec3::UnitY(), z = Vec3::UnitZ();
+  struct Turn {
+    const char* joint;
+    Vec3 axis;
+    double degrees;
+  };
+  const std::vector<std::vector<Turn>> poses = {
+      {{"l_elbow", x, -120}, {"r_elbow", x, -120}, {"l_shoulder", x, -60}, {"r_shoulder", x, -60}},
+      {{"l_shoulder", z, 100}, {"r_shoulder", z, -100}, {"l_elbow", x, -60}, {"r_elbow", x, -60}},
+      {{"vc4", x, 20}, {"skullbase", x, 25}},
+      {{"vc4", x, -20}, {"skullbase", x, -25}},
+      {{"vc4", y, 25}, {"skullbase", y, 30}},
+      {{"vc4", y, -25}, {"skullbase", y, -30}},
+      {{"vl5", x, 45}, {"l_hip", x, -60}, {"r_hip", x, -60}},
+      {{"l_knee", x, 110}, {"r_knee", x, 110}, {"l_ankle", x, 30}, {"r_ankle", x, 30}},
+      {{"l_ankle", x, -20}, {"r_ankle", x, -20}, {"l_hip", z, 40}, {"r_hip", z, -40}},
+      {{"l_wrist", x, -60}, {"r_wrist", x, -60}, {"l_wrist", z, 20}, {"r_wrist", z, -20}},
+  };
+  const std::size_t joints = walk.joints.size();
+  for (const std::vector<Turn>& pose : poses) {
+    std::vector<Eigen::Quaterniond> frame(joints, Eigen::Quaterniond::Identity());
+    for (const Turn& t : pose) {
+      const auto it = std::find(walk.joints.begin(), walk.joints.end(),
+                                hanim::joints()[*hanim::jointIndex(t.joint)].name);
+      if (it == walk.joints.end()) continue;
+      Eigen::Quaterniond& q = frame[static_cast<std::size_t>(it - walk.joints.begin())];
+      q = Eigen::Quaterniond(Eigen::AngleAxisd(t.degrees * kDeg, t.axis)) * q;
+    }
+    walk.rotations.insert(walk.rotations.end(), frame.begin(), frame.end());
+    walk.rootTranslation.push_back(Vec3::Zero());
+    ++walk.frameCount;
+  }
+  walk.name = "walk cycle and range of motion";
+  return walk;
+}
+
 }  // namespace
 
 // The offset of the skin from the generic body (rest - generic) is smoothed around the turned triangles:
@@ -137,15 +183,10 @@ void untangleRest(const body::GenericBody& generic, std::vector<Vec3>& rest, Pos
 // The built-in walk played on the avatar and the generic body (avatar::motionFolds); the offset is smoothed
 // around every triangle only the avatar folds in some frame, in growing rings, until none does. Skin on the
 // scan only slides along its surface (the fold there is vertices crowding, the surface is the visitor's:
-// the normal part of its smoothing step is dropped), and the rest shape must not turn over for it: the corners of a triangle a step turns over in the default pose (and
-// their neighbours) keep their place.
+// the normal part of its smoothing step is dropped), and the rest shape must not turn over for it: the
+// corners of a triangle a step turns over in the default pose (and their neighbours) keep their place.
 Status untangleInMotion(const body::GenericBody& generic, avatar::FittedBody& fitted, PostReport& report) {
-  static const Result<animation::Motion> walk = [] {
-    animation::DefaultMotionOptions options;
-    options.fps = kMotionFps;
-    options.cycles = 1;
-    return animation::defaultMotion(options);
-  }();
+  static const Result<animation::Motion> walk = untanglePoses();
   if (!walk) return walk.error();
   const std::vector<Tri>& tris = generic.skin.triangles;
   const std::vector<std::vector<std::uint32_t>> nb =
