@@ -56,12 +56,16 @@ Result<MotionFoldCheck> MotionFoldCheck::prepare(const body::GenericBody& generi
   return c;
 }
 
-Result<MotionFolds> MotionFoldCheck::run(std::span<const Vec3> restPositions) const {
+Result<MotionFolds> MotionFoldCheck::run(std::span<const Vec3> restPositions,
+                                         std::span<const std::uint8_t> only) const {
   const body::GenericBody& generic = *generic_;
   if (restPositions.size() != generic.skin.positions.size())
     return Error(ErrorCode::kInvalidArgument,
                  "motion check: the avatar has " + std::to_string(restPositions.size()) +
                      " vertices, the structure " + std::to_string(generic.skin.positions.size()));
+  if (!only.empty() && only.size() != frames_.size())
+    return Error(ErrorCode::kInvalidArgument,
+                 "motion check: the frame flags do not match the frames checked");
   const std::vector<Tri>& tris = generic.skin.triangles;
   const animation::SkinBinding avatarBinding{restPositions, {}, influences_, avatarCentres_};
   const animation::SkinBinding genericBinding{generic.skin.positions, {}, influences_, generic.jointCentres};
@@ -72,6 +76,7 @@ Result<MotionFolds> MotionFoldCheck::run(std::span<const Vec3> restPositions) co
   parallelFor(frames, 1, [&](std::size_t begin, std::size_t end) {
     animation::SkinnedVertices avatarPosed, genericPosed;
     for (std::size_t i = begin; i < end; ++i) {
+      if (!only.empty() && !only[i]) continue;
       status[i] = animation::skinLbs(avatarBinding, avatarWorld_[i], avatarPosed);
       if (status[i] && genericNormals_.empty())
         status[i] = animation::skinLbs(genericBinding, genericWorld_[i], genericPosed);
@@ -87,14 +92,17 @@ Result<MotionFolds> MotionFoldCheck::run(std::span<const Vec3> restPositions) co
   });
   MotionFolds out;
   out.framesFolding.assign(tris.size(), 0);
+  out.foldsPerFrame.assign(frames, 0);
   for (std::size_t i = 0; i < frames; ++i) {
     STATION_TRY(status[i]);
+    ++out.framesChecked;
+    if (folded[i].empty()) continue;  // skipped
     std::size_t count = 0;
     for (std::size_t t = 0; t < tris.size(); ++t) {
       count += folded[i][t];
       out.framesFolding[t] += folded[i][t];
     }
-    ++out.framesChecked;
+    out.foldsPerFrame[i] = static_cast<std::uint32_t>(count);
     out.totalFolded += count;
     if (count > 0) ++out.framesWithFolds;
     if (count > out.worstFolded) {

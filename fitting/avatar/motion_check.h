@@ -27,6 +27,7 @@ struct MotionFolds {
   std::map<std::string, std::size_t> worstBySegment;  // folded triangles of the worst frame by segment
   std::vector<std::uint32_t> worstTriangles;          // and their indices (generic body triangles)
   std::vector<std::uint32_t> framesFolding;           // per triangle: frames in which it folds
+  std::vector<std::uint32_t> foldsPerFrame;           // per frame checked: triangles folded
 };
 
 // One clip checked again and again on one avatar skeleton while its skin changes (post-processing's
@@ -39,8 +40,11 @@ class MotionFoldCheck {
   static Result<MotionFoldCheck> prepare(const body::GenericBody& generic,
                                          std::span<const Vec3> avatarCentres, const animation::Motion& motion,
                                          std::size_t step, bool keepGeneric);
-  // The folds of the avatar skin `restPositions` (one per generic vertex).
-  Result<MotionFolds> run(std::span<const Vec3> restPositions) const;
+  // The folds of the avatar skin `restPositions` (one per generic vertex). With `only` (one flag per
+  // checked frame, frameCount() of them), the frames flagged 0 are skipped and count as folding nothing.
+  Result<MotionFolds> run(std::span<const Vec3> restPositions, std::span<const std::uint8_t> only = {}) const;
+  // Frames checked (every step-th of the clip).
+  std::size_t frameCount() const { return frames_.size(); }
 
  private:
   const body::GenericBody* generic_ = nullptr;

@@ -198,11 +198,17 @@ Status untangleInMotion(const body::GenericBody& generic, avatar::FittedBody& fi
   STATION_ASSIGN_OR_RETURN(
       const avatar::MotionFoldCheck check,
       avatar::MotionFoldCheck::prepare(generic, fitted.restJointCentres, *walk, 1, true));
+  // Between steps only the frames that folded are played again; a last full check gives the count after.
+  std::vector<std::uint8_t> folding;
+  bool changed = false;
   for (int step = 0;; ++step) {
-    STATION_ASSIGN_OR_RETURN(const avatar::MotionFolds folds, check.run(fitted.restPositions));
+    STATION_ASSIGN_OR_RETURN(const avatar::MotionFolds folds, check.run(fitted.restPositions, folding));
     if (step == 0) report.motionFoldsBefore = folds.worstFolded;
     report.motionFoldsAfter = folds.worstFolded;
     if (folds.worstFolded == 0 || step == kMotionSteps) break;
+    folding.assign(check.frameCount(), 0);
+    for (std::size_t f = 0; f < folding.size(); ++f)
+      folding[f] = folds.foldsPerFrame[f] > 0 ? 1 : 0;
     std::vector<std::uint8_t> marked(tris.size(), 0);
     for (std::size_t t = 0; t < tris.size(); ++t)
       marked[t] = folds.framesFolding[t] > 0 ? 1 : 0;
@@ -226,6 +232,11 @@ Status untangleInMotion(const body::GenericBody& generic, avatar::FittedBody& fi
     }
     if (countTurned(turnedTriangles(tris, generic.skin.positions, rest)) > 0) break;
     fitted.restPositions = std::move(rest);
+    changed = true;
+  }
+  if (changed) {
+    STATION_ASSIGN_OR_RETURN(const avatar::MotionFolds folds, check.run(fitted.restPositions));
+    report.motionFoldsAfter = folds.worstFolded;
   }
   report.motionVerticesUntangled = static_cast<std::size_t>(std::count(moved.begin(), moved.end(), 1));
   return {};
