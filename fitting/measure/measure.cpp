@@ -118,7 +118,9 @@ Result<double> smallestNeckGirth(const Mesh& mesh, const Vec3& skull, const Vec3
     const double a = degrees * 3.14159265358979323846 / 180.0;
     const Vec3 normal(axis.x(), std::cos(a) * axis.y() - std::sin(a) * axis.z(),
                       std::sin(a) * axis.y() + std::cos(a) * axis.z());
-    auto g = convexGirth(neck, skull + 0.01 * percent * (midShoulder - skull), normal, 0.12);
+    // Only loops around the neck's axis: a fragment beside it (an ear, the chin's edge, a fold) is no
+    // tape measure (female_slim_tall's refined neck measured 12 cm short through one).
+    auto g = convexGirth(neck, skull + 0.01 * percent * (midShoulder - skull), normal, 0.12, true);
     return g ? *g : std::numeric_limits<double>::infinity();
   };
   // Coarse to fine: every 10 degrees and 3 % first, then every 5 degrees and 1 % around the two smallest
@@ -190,12 +192,13 @@ Result<double> bustGirth(const Mesh& mesh, const Vec3& shL, const Vec3& shR, con
 
 }  // namespace
 
-Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& normal, double maxRadius) {
+Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& normal, double maxRadius,
+                           bool enclosingOnly) {
   if (mesh.empty()) return Error(ErrorCode::kInvalidArgument, "measure: the mesh is empty");
   if (!(normal.norm() > 0) || !point.allFinite())
     return Error(ErrorCode::kInvalidArgument, "measure: the section plane needs a finite point and a normal");
   const detail::Section s = detail::cut(mesh, point, normal);
-  const int piece = detail::pieceAround(s, maxRadius);
+  const int piece = detail::pieceAround(s, maxRadius, enclosingOnly);
   if (piece < 0)
     return Error(ErrorCode::kNotFound, "the plane through (" + std::to_string(point.x()) + ", " +
                                            std::to_string(point.y()) + ", " + std::to_string(point.z()) +

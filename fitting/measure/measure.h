@@ -28,9 +28,11 @@ struct Measurement {
 using Landmarks = std::map<std::string, Vec3>;
 
 // Tape-measure girth: the plane (point, normal) cuts the mesh; the connected piece of the section that
-// encloses `point` (else the nearest piece within maxRadius) is wrapped by its convex hull, whose
-// perimeter is returned (m). Errors: the plane misses the mesh near the point.
-Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& normal, double maxRadius = 0.3);
+// encloses `point` (else, unless `enclosingOnly`, the nearest piece within maxRadius) is wrapped by its
+// convex hull, whose perimeter is returned (m). Errors: the plane misses the mesh near the point (or no
+// piece encloses it).
+Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& normal, double maxRadius = 0.3,
+                           bool enclosingOnly = false);
 
 // Crotch height (m): the low point of the trunk's underside on the sagittal line x: the lowest surface
 // point above minHeight on vertical lines through (x, z') for z' within `depth` of z (5 mm steps),

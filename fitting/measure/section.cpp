@@ -113,10 +113,18 @@ Section cut(const Mesh& mesh, const Vec3& point, const Vec3& normal) {
     s.piece[i] = it->second;
   }
   s.pieces = static_cast<int>(pieceOf.size());
+  std::vector<int> uses(parent.size(), 0);
+  for (const auto& [ea, eb] : segEdges) {
+    ++uses[ea];
+    ++uses[eb];
+  }
+  s.closed.assign(s.pieces, 1);
+  for (std::size_t i = 0; i < segEdges.size(); ++i)
+    if (uses[segEdges[i].first] != 2 || uses[segEdges[i].second] != 2) s.closed[s.piece[i]] = 0;
   return s;
 }
 
-int pieceAround(const Section& s, double maxRadius) {
+int pieceAround(const Section& s, double maxRadius, bool enclosingOnly) {
   std::vector<int> crossings(s.pieces, 0);
   std::vector<double> nearest(s.pieces, std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < s.a.size(); ++i) {
@@ -129,16 +137,16 @@ int pieceAround(const Section& s, double maxRadius) {
     nearest[s.piece[i]] = std::min({nearest[s.piece[i]], a.norm(), b.norm()});
   }
   int best = -1;
-  double bestArea = std::numeric_limits<double>::infinity();
+  double bestArea = -1;
   for (int p = 0; p < s.pieces; ++p) {
-    if (crossings[p] % 2 == 0 || nearest[p] > maxRadius) continue;
+    if (crossings[p] % 2 == 0 || nearest[p] > maxRadius || (enclosingOnly && !s.closed[p])) continue;
     const double area = hullArea(hull(piecePoints(s, p)));
-    if (area < bestArea) {
+    if (area > bestArea) {
       bestArea = area;
       best = p;
     }
   }
-  if (best >= 0) return best;
+  if (best >= 0 || enclosingOnly) return best;
   double bestDist = maxRadius;
   for (int p = 0; p < s.pieces; ++p) {
     if (nearest[p] <= bestDist) {
