@@ -91,6 +91,22 @@ TEST(Measure, PicksThePieceAroundThePoint) {
   EXPECT_FALSE(convexGirth(legs, Vec3(0, 2.0, 0), Vec3::UnitY()));  // above everything
 }
 
+// A fold or the inside of the mouth leaves a loop inside the skin's: the tape goes round the outside. A piece
+// the plane cuts open (the mesh ends there) does not count as a loop when only loops are asked for.
+TEST(Measure, TheTapeGoesRoundTheOutermostLoop) {
+  Mesh nested = ellipticCylinder(0.06, 0.06, 0.0, 1.0);
+  appendMesh(nested, ellipticCylinder(0.02, 0.02, 0.3, 0.7));
+  auto g = convexGirth(nested, Vec3(0, 0.5, 0), Vec3::UnitY(), 0.3, true);
+  ASSERT_TRUE(g) << g.error().toString();
+  EXPECT_NEAR(*g, 2 * kPi * 0.06, 0.01 * 2 * kPi * 0.06) << "not the inner loop's " << 2 * kPi * 0.02;
+  Mesh open = ellipticCylinder(0.06, 0.06, 0.0, 1.0);
+  std::erase_if(open.triangles, [&](const Tri& t) {  // the wall's +x half gone: no closed loop left
+    return open.positions[t[0]].x() + open.positions[t[1]].x() + open.positions[t[2]].x() > 0;
+  });
+  EXPECT_FALSE(convexGirth(open, Vec3(0, 0.5, 0), Vec3::UnitY(), 0.3, true));
+  EXPECT_TRUE(convexGirth(open, Vec3(0, 0.5, 0), Vec3::UnitY(), 0.3, false)) << "the nearest piece otherwise";
+}
+
 TEST(Measure, GenericBodyMeasurementsArePlausible) {
   const body::GenericBody& generic = body::buildGenericBody();
   const avatar::FittedBody fitted = avatar::genericFitted(generic);
