@@ -48,6 +48,9 @@ struct Posture {
   double lElbowFlexionDeg = 0, rElbowFlexionDeg = 0;            // forearm forward from the upper arm
   double lHipAbductionDeg = 0, rHipAbductionDeg = 0;            // leg away from the body, front plane
   double lElbowOutwardDeg = 0, rElbowOutwardDeg = 0;  // forearm turned away from the body at the elbow
+  // Upper arm swung forward at the shoulder in the side plane, from the generic rest pose's direction (whose
+  // upper arm leans back); set so that the upper arm hangs in the front plane through the shoulder.
+  double lShoulderFlexionDeg = 0, rShoulderFlexionDeg = 0;
 };
 
 // Everything photo-cloning found.

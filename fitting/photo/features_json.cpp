@@ -73,7 +73,8 @@ std::string featuresToJson(const Features& features) {
       {"l_shoulder_abduction", q.lShoulderAbductionDeg}, {"r_shoulder_abduction", q.rShoulderAbductionDeg},
       {"l_elbow_flexion", q.lElbowFlexionDeg},           {"r_elbow_flexion", q.rElbowFlexionDeg},
       {"l_hip_abduction", q.lHipAbductionDeg},           {"r_hip_abduction", q.rHipAbductionDeg},
-      {"l_elbow_outward", q.lElbowOutwardDeg},           {"r_elbow_outward", q.rElbowOutwardDeg}};
+      {"l_elbow_outward", q.lElbowOutwardDeg},           {"r_elbow_outward", q.rElbowOutwardDeg},
+      {"l_shoulder_flexion", q.lShoulderFlexionDeg},     {"r_shoulder_flexion", q.rShoulderFlexionDeg}};
   return root.dump(2) + "\n";
 }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "fitting/avatar/avatar.h"
 #include "fitting/photo/shape_fit.h"
@@ -33,6 +34,22 @@ double depthReference(const std::vector<PlaneFeature>& side) {
 
 }  // namespace
 
+double armScale(const std::vector<PlaneFeature>& photoFront, const std::vector<PlaneFeature>& genericFront) {
+  double sum = 0;
+  int n = 0;
+  for (auto [a, w] :
+       {std::pair<const char*, const char*>{"l_acromion", "l_wrist"}, {"r_acromion", "r_wrist"}}) {
+    const PlaneFeature *pa = findFeature(photoFront, a), *pw = findFeature(photoFront, w);
+    const PlaneFeature *ga = findFeature(genericFront, a), *gw = findFeature(genericFront, w);
+    if (!pa || !pw || !ga || !gw) continue;
+    const double g = (ga->hy - gw->hy).norm();
+    if (g < 1e-3) continue;
+    sum += std::clamp((pa->hy - pw->hy).norm() / g, 0.75, 1.35);
+    ++n;
+  }
+  return n ? sum / n : 1.0;
+}
+
 Result<PostureEstimate> estimatePosture(const body::GenericBody& generic, const CameraModel& frontCam,
                                         const CameraModel& sideCam, const std::vector<PlaneFeature>& pF,
                                         const std::vector<PlaneFeature>& pS, double step) {
@@ -41,6 +58,15 @@ Result<PostureEstimate> estimatePosture(const body::GenericBody& generic, const 
   const LimbAngles photo = limbAngles(pF);
   const std::vector<Vec3>& J = generic.jointCentres;
   const double forearm = (J[26] - J[37]).norm();
+  // The upper arm hangs in the front plane through the shoulder: the generic rest pose's upper arm leans
+  // back (the elbow behind the shoulder), and nothing in the photos shows the upper arm's depth (in the side
+  // views it lies over the torso), while the visitor holds the arms out to the sides as the booth asks. The
+  // swing that brings it there: the rest upper arm's angle from straight down in the side plane.
+  for (int s = 0; s < 2; ++s) {
+    const Vec3 upper = J[s == 0 ? 26 : 50] - J[s == 0 ? 25 : 49];
+    const double swing = std::atan2(upper.z(), -upper.y()) * 180.0 / M_PI;  // + = elbow in front
+    (s == 0 ? q.lShoulderFlexionDeg : q.rShoulderFlexionDeg) = -swing;
+  }
   const PlaneFeature* handP = findFeature(pS, "hand_front");
   const double refP = depthReference(pS);
   // Iteration 0 measures the generic body in its rest pose: the first estimate is the photo's angles minus
@@ -69,7 +95,13 @@ Result<PostureEstimate> estimatePosture(const body::GenericBody& generic, const 
     const double refG = depthReference(out.genericSide);
     if (handP && handG && std::isfinite(refP) && std::isfinite(refG)) {
       const double flex = q.lElbowFlexionDeg * M_PI / 180.0;
-      const double reachP = handP->hy.x() - refP, reachG = handG->hy.x() - refG;
+      // The generic body is posed unscaled, the rough fit then scales its arms about the shoulders by the
+      // front view's shoulder-to-wrist ratio (and keeps the shoulders' depth from the reference): the reach
+      // compared is the one the fitted arm will have, else a long-armed visitor's reach read as more flexion.
+      const double shoulderZ = J[25].z();
+      const double sArm = armScale(pF, out.genericFront);
+      const double reachP = handP->hy.x() - refP;
+      const double reachG = (shoulderZ - refG) + sArm * (handG->hy.x() - shoulderZ);
       const double s = std::clamp(std::sin(flex) + (reachP - reachG) / forearm, 0.0, 0.98);
       q.lElbowFlexionDeg = q.rElbowFlexionDeg = std::asin(s) * 180.0 / M_PI;
     }

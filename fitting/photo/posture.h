@@ -19,6 +19,10 @@ struct PostureEstimate {
   std::vector<PlaneFeature> genericFront, genericSide;
 };
 
+// The arm length ratio photo / generic posed body: shoulder (acromion) to wrist in the front view, per side
+// clamped to [0.75, 1.35] as the rough fit scales the arms, averaged over the sides found (1 when none).
+double armScale(const std::vector<PlaneFeature>& photoFront, const std::vector<PlaneFeature>& genericFront);
+
 // Estimates the posture from the photo's front and side plane features (`photoFront`, `photoSide`,
 // detected on planes of cell `step` through `frontCamera` and `sideCamera`).
 Result<PostureEstimate> estimatePosture(const body::GenericBody& generic, const CameraModel& frontCamera,

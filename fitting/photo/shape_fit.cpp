@@ -15,6 +15,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Joint indices of the LOA-2 skeleton (fitting/hanim order).
 constexpr int kLShoulder = 25, kLElbow = 26, kLWrist = 27, kRShoulder = 49, kRElbow = 50, kRWrist = 51;
 constexpr int kLHip = 2, kLKnee = 3, kLAnkle = 4, kRHip = 8, kRAnkle = 10;
+// Joints 0..22: the root, pelvis, legs, feet and spine up to the skull (the arms and hands come after).
+constexpr int kLastTrunkOrLegJoint = 22;
 
 enum class Part { kTorso, kHead, kLLeg, kRLeg, kLArm, kRArm, kLHand, kRHand, kLFoot, kRFoot };
 
@@ -122,8 +124,12 @@ animation::Pose poseFromPosture(const Posture& q) {
   auto rot = [](double deg, const Eigen::Vector3d& axis) {
     return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, axis));
   };
-  pose.rotations[kLShoulder] = rot(q.lShoulderAbductionDeg, Eigen::Vector3d::UnitZ());
-  pose.rotations[kRShoulder] = rot(-q.rShoulderAbductionDeg, Eigen::Vector3d::UnitZ());
+  // Forward swing first (about x, in the side plane), then the abduction about z, which keeps the arm's
+  // depth: an upper arm the swing brought into the front plane stays there when raised.
+  pose.rotations[kLShoulder] = rot(q.lShoulderAbductionDeg, Eigen::Vector3d::UnitZ()) *
+                               rot(-q.lShoulderFlexionDeg, Eigen::Vector3d::UnitX());
+  pose.rotations[kRShoulder] = rot(-q.rShoulderAbductionDeg, Eigen::Vector3d::UnitZ()) *
+                               rot(-q.rShoulderFlexionDeg, Eigen::Vector3d::UnitX());
   pose.rotations[kLElbow] =
       rot(q.lElbowOutwardDeg, Eigen::Vector3d::UnitZ()) * rot(-q.lElbowFlexionDeg, Eigen::Vector3d::UnitX());
   pose.rotations[kRElbow] =
@@ -359,6 +365,30 @@ Status placeLimbJoints(const body::GenericBody& generic, avatar::FittedBody& fit
   // ankles too: there the generic ring centre is a worse estimate than the scaled generic centre.)
   static const int kJoints[] = {3, 9};
   for (int round = 0; round < 2; ++round) {
+    // Hips: at the middle of the body's depth at the hip's height, on the hip's side of the body (the femoral
+    // head lies midway between the front of the groin and the buttock; the generic joint sits in front of
+    // that, and the rough fit only moves it with the body). Trunk and leg skin only (no hands there).
+    for (int j : {kLHip, kRHip}) {
+      const Vec3 hip = fitted.restJointCentres[j];
+      double zLo = std::numeric_limits<double>::infinity(), zHi = -zLo;
+      // The skin's cross-section at the hip's height: where triangle edges cross the plane y = hip.y.
+      for (std::size_t t = 0; t < generic.skin.triangles.size(); ++t) {
+        const int segment = generic.triangleSegment[t];
+        if (segment < 0 || segment > kLastTrunkOrLegJoint) continue;
+        const Tri& tri = generic.skin.triangles[t];
+        for (int e = 0; e < 3; ++e) {
+          const Vec3& a = fitted.restPositions[tri[e]];
+          const Vec3& b = fitted.restPositions[tri[(e + 1) % 3]];
+          const double da = a.y() - hip.y(), db = b.y() - hip.y();
+          if ((da < 0) == (db < 0)) continue;
+          const Vec3 p = a + (da / (da - db)) * (b - a);
+          if (p.x() * hip.x() <= 0) continue;
+          zLo = std::min(zLo, p.z());
+          zHi = std::max(zHi, p.z());
+        }
+      }
+      if (zHi > zLo) fitted.restJointCentres[j].z() = 0.5 * (zLo + zHi);
+    }
     for (int j : kJoints) {
       const auto& contours = generic.segments[j].contours;
       if (contours.empty()) continue;

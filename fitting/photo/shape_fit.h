@@ -59,8 +59,9 @@ avatar::FittedBody roughFit(const body::GenericBody& generic, const Posture& pos
                             const std::vector<PlaneFeature>& photoFront,
                             const std::vector<PlaneFeature>& photoSide);
 
-// Puts the knees at the centres of their boundary rings of
-// the fitted rest shape and recomputes the rest shape from `capture` (which stays where the photos say).
+// Puts the hips at the middle of the body's depth at their height and the knees at the centres of their
+// boundary rings of the fitted rest shape, and recomputes the rest shape from `capture` (which stays where
+// the photos say).
 Status placeLimbJoints(const body::GenericBody& generic, avatar::FittedBody& fitted,
                        std::span<const Vec3> capture);
 
