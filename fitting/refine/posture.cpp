@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/log.h"
 #include "fitting/hanim/hanim.h"
 #include "fitting/refine/stages.h"
 
@@ -47,11 +48,18 @@ const std::vector<PostureJoint>& postureJoints() {
       l.push_back({side + "hip", {side + "hip"}, 1, false});
       l.push_back({side + "elbow", {side + "elbow"}, 2, false});
       l.push_back({side + "knee", {side + "knee"}, 2, false});
-      // Hands and feet as rigid wholes, then each finger and the thumb from its base.
+      // Hands and feet as rigid wholes, then the toes (midtarsal: the toe block the scan shows ahead of
+      // the foot), and each finger and the thumb phalanx by phalanx from its base: a relaxed hand curls
+      // its fingers mostly in the two outer joints, which a finger fitted rigidly from its base misses
+      // (its tip stayed 25-40 mm off the scan).
       l.push_back({side + "wrist", subtree(side + "wrist"), 3, true});
       l.push_back({side + "ankle", subtree(side + "ankle"), 3, true});
-      for (const char* finger : {"thumb2", "index1", "middle1", "ring1", "pinky1"})
-        l.push_back({side + finger, subtree(side + finger), 4, true});
+      l.push_back({side + "midtarsal", subtree(side + "midtarsal"), 4, true});
+      for (const char* finger : {"thumb", "index", "middle", "ring", "pinky"})
+        for (int phalanx = 1; phalanx <= 3; ++phalanx) {
+          const std::string name = side + finger + std::to_string(phalanx);
+          l.push_back({name, subtree(name), 3 + phalanx, true});
+        }
     }
     std::stable_sort(l.begin(), l.end(),
                      [](const PostureJoint& a, const PostureJoint& b) { return a.level < b.level; });
@@ -101,6 +109,8 @@ Result<PostureResult> correctPosture(const body::GenericBody& generic, const Sca
   std::vector<std::vector<std::uint32_t>> sets;
   std::vector<int> jointIds;
   const std::vector<PostureJoint>& joints = postureJoints();
+  const float extremityCos =
+      static_cast<float>(std::cos(options.extremityPostureMaxNormalAngleDeg * kPi / 180.0));
   for (const PostureJoint& pj : joints) {
     std::vector<int> ids;
     for (const std::string& name : pj.bodyOf)
@@ -114,11 +124,15 @@ Result<PostureResult> correctPosture(const body::GenericBody& generic, const Sca
   std::vector<double> radius(jointIds.size(), options.postureMaxDistance);
   std::vector<Eigen::Quaterniond> start = fitted.pose.rotations;
   const double maxAngle = options.postureMaxAngleDeg * kPi / 180.0;
-  for (int pass = 0; pass < options.postureIterations; ++pass) {
+  // The passes over the whole chain, then extremityPosturePasses over the hands and feet alone (a finger
+  // reaches its curl a phalanx per pass, each step bounded).
+  for (int pass = 0; pass < options.postureIterations + options.extremityPosturePasses; ++pass) {
+    const bool extremitiesOnly = pass >= options.postureIterations;
     Mesh skin;
     std::vector<Vec3> centres;
     for (std::size_t j = 0; j < jointIds.size(); ++j) {
-      if (j == 0 || joints[j].level != joints[j - 1].level) {
+      if (extremitiesOnly && !joints[j].extremity) continue;
+      if (j == 0 || joints[j].level != joints[j - 1].level || (extremitiesOnly && !joints[j - 1].extremity)) {
         STATION_ASSIGN_OR_RETURN(skin, avatar::captureMesh(generic, fitted));
         STATION_ASSIGN_OR_RETURN(centres, avatar::captureJointCentres(fitted));
       }
@@ -146,15 +160,22 @@ Result<PostureResult> correctPosture(const body::GenericBody& generic, const Sca
       }
       Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
       Vec3 b = Vec3::Zero();
-      std::size_t used = 0;
+      std::size_t used = 0, refusedNormal = 0, refusedConfidence = 0;
       for (std::size_t i = 0; i < set.size(); ++i) {
         if (!closest[i].found()) continue;
         const Vec3f& nf = scan.triangleNormals[closest[i].triangle];
-        // Hands and feet: only where the scan is reliable (confident, normals agreeing closely).
-        if (nf.dot(skin.normals[set[i]]) < (extremity ? 0.8f : 0.5f)) continue;
-        if (extremity && scan.confidenceAt(closest[i].triangle, closest[i].u, closest[i].v) <
-                             static_cast<float>(options.minConfidence))
+        // Hands and feet: only where the scan is confident; their normal gate is wider than the limbs'
+        // (a straight generic finger meets its curled scan at 30-60 degrees, a tighter gate left it
+        // fewer pairs than it needs), the trunk and limbs keep 60 degrees.
+        if (nf.dot(skin.normals[set[i]]) < (extremity ? extremityCos : 0.5f)) {
+          ++refusedNormal;
           continue;
+        }
+        if (extremity && scan.confidenceAt(closest[i].triangle, closest[i].u, closest[i].v) <
+                             static_cast<float>(options.minConfidence)) {
+          ++refusedConfidence;
+          continue;
+        }
         const Vec3 n = nf.cast<double>();
         const Vec3 p = skin.positions[set[i]];
         const Vec3 row = (p - centre).cross(n);
@@ -163,6 +184,10 @@ Result<PostureResult> correctPosture(const body::GenericBody& generic, const Sca
         ++used;
       }
       result.changes[j].correspondences = used;
+      logger("refine")->debug(
+          "posture pass {} {}: {} vertices, {} found, {} refused (normal), {} (confidence), "
+          "{} used, next radius {:.3f} m",
+          pass, joints[j].joint, set.size(), found.size(), refusedNormal, refusedConfidence, used, radius[j]);
       if (used < (extremity ? 12u : 30u)) continue;
       // Damping keeps the poorly observed twist about the bone axis small.
       a += Eigen::Matrix3d::Identity() * (a.trace() * 0.02 + 1e-9);

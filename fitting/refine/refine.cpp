@@ -54,6 +54,13 @@ ConfigSchema refineConfigSchema() {
               "posture correspondences farther than this are ignored");
   s.addDouble(p + "posture_max_angle_deg", d.postureMaxAngleDeg, 0.0, 90.0, "deg",
               "largest correction of one joint in one pass");
+  s.addInt(
+      p + "extremity_posture_passes", d.extremityPosturePasses, 0, 20, "",
+      "posture passes over the hands and feet alone (wrists, ankles, toes, finger and thumb joints) after "
+      "the passes over the whole chain");
+  s.addDouble(p + "extremity_posture_max_normal_angle_deg", d.extremityPostureMaxNormalAngleDeg, 0.0, 90.0,
+              "deg",
+              "hand/foot posture pairs whose scan normal differs more from the skin normal are ignored");
   s.addBool(p + "fit_head", d.fitHead, "fit the head's position, per-axis scale and turn to the scan");
   s.addInt(p + "head_iterations", d.headIterations, 0, 50, "", "head fit rounds");
   s.addDouble(p + "head_min_scale", d.headMinScale, 0.5, 1.0, "", "smallest head scale along an axis");
@@ -106,6 +113,8 @@ Result<RefineOptions> refineOptionsFromConfig(const Config& c) {
   o.postureIterations = static_cast<int>(c.getInt(p + "posture_iterations"));
   o.postureMaxDistance = c.getDouble(p + "posture_max_distance");
   o.postureMaxAngleDeg = c.getDouble(p + "posture_max_angle_deg");
+  o.extremityPosturePasses = static_cast<int>(c.getInt(p + "extremity_posture_passes"));
+  o.extremityPostureMaxNormalAngleDeg = c.getDouble(p + "extremity_posture_max_normal_angle_deg");
   o.fitHead = c.getBool(p + "fit_head");
   o.headIterations = static_cast<int>(c.getInt(p + "head_iterations"));
   o.headMinScale = c.getDouble(p + "head_min_scale");
@@ -138,6 +147,9 @@ Status checkRefineOptions(const RefineOptions& o) {
   };
   if (o.similarityIterations < 0 || o.rigidIterations < 0 || o.postureIterations < 0)
     return bad("*_iterations must be >= 0");
+  if (o.extremityPosturePasses < 0 ||
+      !(o.extremityPostureMaxNormalAngleDeg >= 0 && o.extremityPostureMaxNormalAngleDeg <= 90))
+    return bad("extremity_posture_passes must be >= 0 and extremity_posture_max_normal_angle_deg in [0, 90]");
   if (!(o.alignMinScale > 0 && o.alignMinScale <= 1.0 && o.alignMaxScale >= 1.0))
     return bad("align_min_scale must be in (0, 1] and align_max_scale >= 1");
   if (!(o.alignMaxDistance > 0) || !(o.postureMaxDistance > 0) || !(o.maxDistance > 0))
@@ -217,6 +229,8 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIn
   if (options.correctPosture) {
     STATION_ASSIGN_OR_RETURN(const PostureResult posture, correctPosture(generic, index, options, fitted));
     report.postureMaxChangeDeg = posture.maxChangeDeg;
+    for (const PostureResult::Change& c : posture.changes)
+      report.posture.push_back({c.joint, c.angleDeg, c.correspondences});
     report.iterations += posture.passes;
   }
   report.postureMs = msSince(t0);
@@ -275,6 +289,10 @@ std::string refineReportJson(const RefineReport& r) {
                 {"translation_m", {r.alignTranslation.x(), r.alignTranslation.y(), r.alignTranslation.z()}},
                 {"rotation_deg", r.alignRotationDeg}};
   j["posture_max_change_deg"] = r.postureMaxChangeDeg;
+  nlohmann::json posture = nlohmann::json::array();
+  for (const RefineReport::PostureJoint& c : r.posture)
+    posture.push_back({{"joint", c.joint}, {"deg", c.angleDeg}, {"pairs", c.correspondences}});
+  j["posture"] = posture;
   j["head"] = {{"translation_m", {r.headTranslation.x(), r.headTranslation.y(), r.headTranslation.z()}},
                {"scale", {r.headScale.x(), r.headScale.y(), r.headScale.z()}},
                {"rotation_deg", r.headRotationDeg}};

@@ -35,6 +35,12 @@ struct RefineOptions {
   int postureIterations = 3;         // passes over the joint chain
   double postureMaxDistance = 0.08;  // posture correspondences farther than this are ignored (m)
   double postureMaxAngleDeg = 30.0;  // largest correction of one joint in one pass (degrees)
+  // Hands and feet (wrists, ankles, toes, every finger and thumb joint): after the passes over the whole
+  // chain, more passes over them alone, and a wider normal gate than the limbs' 60 degrees (a straight
+  // generic finger meets its curled scan at 30-60 degrees). Whole chain, six bodies: hand p95 42 -> 21 mm,
+  // foot 16 -> 10 mm, truth -> avatar p95 22 -> 18 mm (tools/bench_chain.py).
+  int extremityPosturePasses = 4;                 // passes over the hands and feet alone (0 = none)
+  double extremityPostureMaxNormalAngleDeg = 72;  // largest scan/skin normal angle of a hand/foot pair
   // Head fit (after posture): the head translated, scaled per axis and turned onto the scan.
   // Off by default: in whole sessions the photo clone's head is already within ~1 cm and the scan lacks the
   // top and back of the head (dark hair), and this fit then slid and squashed it (head p95 4-14 mm without,
@@ -97,10 +103,18 @@ struct RefineReport {
   Vec3 alignTranslation = Vec3::Zero();  // translation applied by alignment (m)
   double alignRotationDeg = 0;           // rotation angle of the rigid step (degrees)
   double postureMaxChangeDeg = 0;        // largest joint rotation change made by posture correction
-  Vec3 headTranslation = Vec3::Zero();   // head fit: translation of the head centre (m)
-  Vec3 headScale = Vec3::Ones();         // head fit: scale along the skull's x, y, z axes
-  double headRotationDeg = 0;            // head fit: turn of the skull joint (degrees)
-  int iterations = 0;                    // ICP + posture + projection rounds run
+  // Posture correction per corrected joint: H-Anim joint name, total rotation change (degrees) and the scan
+  // pairs its last pass used (0: not enough reliable scan there, the joint kept its photo-cloned rotation).
+  struct PostureJoint {
+    std::string joint;
+    double angleDeg = 0;
+    std::size_t correspondences = 0;
+  };
+  std::vector<PostureJoint> posture;
+  Vec3 headTranslation = Vec3::Zero();  // head fit: translation of the head centre (m)
+  Vec3 headScale = Vec3::Ones();        // head fit: scale along the skull's x, y, z axes
+  double headRotationDeg = 0;           // head fit: turn of the skull joint (degrees)
+  int iterations = 0;                   // ICP + posture + projection rounds run
   double indexMs = 0, alignMs = 0, postureMs = 0, headMs = 0, projectMs = 0, totalMs = 0;  // (ms)
   std::vector<std::string> warnings;  // things the operator should know (low coverage, ...)
 };

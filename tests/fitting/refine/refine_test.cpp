@@ -376,6 +376,104 @@ TEST(Refine, PostureCorrectionBringsTheHeadBack) {
   EXPECT_TRUE(reported);
 }
 
+TEST(Refine, PostureCurlsTheFingersAndToesOntoTheScan) {
+  // The scan: the generic body with every finger curled 30 degrees in each of its two outer joints, the
+  // thumb bent 25 degrees in its last two and the toes 20 degrees down. Posture correction, starting from
+  // the straight generic hand and foot, fits each phalanx and the toes: the last phalanges (fingertips)
+  // come within a few millimetres of the scan's.
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  const avatar::FittedBody straight = avatar::genericFitted(generic());
+  avatar::FittedBody curled = straight;
+  std::vector<int> tips;  // the joints of the last phalanges (and the toes) whose skin is measured
+  auto jointId = [](const std::string& name) { return *hanim::jointIndex(name); };
+  // Mean capture position of the skin joint `j` dominates (weight >= 0.7).
+  auto skinOf = [&](const avatar::FittedBody& f, int j) {
+    auto pos = avatar::capturePositions(generic(), f);
+    EXPECT_TRUE(pos);
+    Vec3 sum = Vec3::Zero();
+    int count = 0;
+    for (std::size_t v = 0; v < generic().weights.size(); ++v)
+      if (generic().weights[v].joints[0] == j && generic().weights[v].weights[0] >= 0.7f) {
+        sum += (*pos)[v];
+        ++count;
+      }
+    return Vec3(sum / std::max(count, 1));
+  };
+  for (const std::string side : {"l_", "r_"}) {
+    auto centres = avatar::captureJointCentres(curled);
+    ASSERT_TRUE(centres) << centres.error().toString();
+    // Flexion about the knuckle line (index to pinky base); the thumb about the axis across its own
+    // phalanx and the knuckle line.
+    const Vec3 knuckles =
+        ((*centres)[jointId(side + "pinky1")] - (*centres)[jointId(side + "index1")]).normalized();
+    for (const std::string finger : {"index", "middle", "ring", "pinky", "thumb"}) {
+      const bool thumb = finger == "thumb";
+      const int last = jointId(side + finger + "3");
+      for (int phalanx = 2; phalanx <= 3; ++phalanx) {
+        const int j = jointId(side + finger + std::to_string(phalanx));
+        auto now = avatar::captureJointCentres(curled);
+        ASSERT_TRUE(now);
+        Vec3 axis = knuckles;
+        if (thumb) axis = ((*now)[last] - (*now)[jointId(side + "thumb1")]).cross(knuckles).normalized();
+        const double angle = (thumb ? 25.0 : 30.0) * kDeg;
+        // Sign: the fingertip moves towards the midline (flexion of a hand hanging at the side).
+        avatar::FittedBody trial = curled;
+        ASSERT_TRUE(rotateJointWorld(trial, j, Eigen::AngleAxisd(angle, axis).toRotationMatrix()));
+        const double sign = std::abs(skinOf(trial, last).x()) <= std::abs(skinOf(curled, last).x()) ? 1 : -1;
+        ASSERT_TRUE(rotateJointWorld(curled, j, Eigen::AngleAxisd(sign * angle, axis).toRotationMatrix()));
+      }
+      tips.push_back(last);
+    }
+    // Toes 20 degrees down about the foot's transverse axis.
+    ASSERT_TRUE(rotateJointWorld(curled, jointId(side + "midtarsal"),
+                                 Eigen::AngleAxisd(20.0 * kDeg, Vec3::UnitX()).toRotationMatrix()));
+    tips.push_back(jointId(side + "metatarsal"));
+  }
+  auto scanMesh = avatar::captureMesh(generic(), curled);
+  ASSERT_TRUE(scanMesh) << scanMesh.error().toString();
+  auto scan = buildScanIndex(*scanMesh, {});
+  ASSERT_TRUE(scan) << scan.error().toString();
+  // The skin the tip joints dominate, straight and curled (same vertices: the distance is per vertex).
+  std::vector<std::uint32_t> tipSkin;
+  for (std::size_t v = 0; v < generic().weights.size(); ++v) {
+    const body::SkinWeights& w = generic().weights[v];
+    if (w.weights[0] >= 0.7f && std::find(tips.begin(), tips.end(), w.joints[0]) != tips.end())
+      tipSkin.push_back(static_cast<std::uint32_t>(v));
+  }
+  ASSERT_GT(tipSkin.size(), 200u);
+  auto truth = avatar::capturePositions(generic(), curled);
+  ASSERT_TRUE(truth);
+  auto tipError = [&](const avatar::FittedBody& f, double& worst) {
+    auto pos = avatar::capturePositions(generic(), f);
+    EXPECT_TRUE(pos);
+    double sum = 0;
+    worst = 0;
+    for (std::uint32_t v : tipSkin) {
+      const double d = ((*pos)[v] - (*truth)[v]).norm();
+      sum += d;
+      worst = std::max(worst, d);
+    }
+    return sum / static_cast<double>(tipSkin.size());
+  };
+  avatar::FittedBody fitted = straight;
+  double worstBefore = 0, worstAfter = 0;
+  const double before = tipError(fitted, worstBefore);
+  ASSERT_GT(before, 0.01) << "the curl moved the fingertips only " << before << " m";
+  auto result = correctPosture(generic(), *scan, RefineOptions{}, fitted);
+  ASSERT_TRUE(result) << result.error().toString();
+  const double after = tipError(fitted, worstAfter);
+  if (getenv("REFINE_DEBUG"))
+    std::printf("tips: mean %.2f -> %.2f mm, worst %.2f -> %.2f mm\n", 1000 * before, 1000 * after,
+                1000 * worstBefore, 1000 * worstAfter);
+  EXPECT_LT(after, 0.003) << "fingertips and toes " << 1000 * after << " mm off on average (" << 1000 * before
+                          << " mm before), worst " << 1000 * worstAfter << " mm";
+  EXPECT_LT(worstAfter, 0.4 * worstBefore);
+  bool reported = false;
+  for (const PostureResult::Change& c : result->changes)
+    if (c.joint == "l_index3") reported = c.angleDeg > 10 && c.correspondences >= 12;
+  EXPECT_TRUE(reported) << "l_index3 not fitted";
+}
+
 TEST(Refine, HeadFitMovesAndScalesTheHead) {
   // The stand-in's head 10 % too small, 2 cm forward and 1 cm low (rest shape, skull joint with it): the
   // head fit brings it back onto the scan (the generic body) before projection.
@@ -437,6 +535,26 @@ TEST(Refine, ExtremityOptionsAreChecked) {
   o = RefineOptions{};
   o.extremityMaxDistance = -0.01;
   EXPECT_FALSE(checkRefineOptions(o));
+  o = RefineOptions{};
+  o.extremityPosturePasses = -1;
+  EXPECT_FALSE(checkRefineOptions(o));
+  o = RefineOptions{};
+  o.extremityPostureMaxNormalAngleDeg = 95;
+  EXPECT_FALSE(checkRefineOptions(o));
+  // The posture keys read from the config, and the per-joint posture changes in the report JSON.
+  const ConfigSchema schema = refineConfigSchema();  // the config refers to it
+  auto config = Config::parse(
+      "fitting:\n  refine:\n    extremity_posture_passes: 2\n    extremity_posture_max_normal_angle_deg: "
+      "50\n",
+      "test", schema);
+  ASSERT_TRUE(config) << config.error().toString();
+  auto read = refineOptionsFromConfig(*config);
+  ASSERT_TRUE(read) << read.error().toString();
+  EXPECT_EQ(read->extremityPosturePasses, 2);
+  EXPECT_DOUBLE_EQ(read->extremityPostureMaxNormalAngleDeg, 50.0);
+  RefineReport report;
+  report.posture.push_back({"l_index3", 12.5, 20});
+  EXPECT_NE(refineReportJson(report).find("\"l_index3\""), std::string::npos);
   EXPECT_TRUE(checkRefineOptions(RefineOptions{}));
 }
 
