@@ -177,8 +177,8 @@ Result<json> runExportStage(const StageContext& context) {
   if (config.getBool("export.check_motion")) {
     const auto checkStart = std::chrono::steady_clock::now();
     STATION_ASSIGN_OR_RETURN(const avatar::MotionFolds folds, avatar::motionFolds(generic, fitted, motion));
-    animationCheck = motionFoldsJson(
-        folds, motion, static_cast<std::size_t>(config.getInt("export.motion_fold_tolerance")));
+    animationCheck = motionFoldsJson(folds, motion,
+                                     static_cast<std::size_t>(config.getInt("export.motion_fold_tolerance")));
     animationCheck["ms"] =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - checkStart).count();
     if (animationCheck.contains("warning"))

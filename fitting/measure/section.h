@@ -22,8 +22,8 @@ Section cut(const Mesh& mesh, const Vec3& point, const Vec3& normal);
 
 // The piece enclosing the plane point, else (unless `enclosingOnly`) the piece nearest to it within
 // maxRadius; -1 when none. Loops enclosing the point are nested, the inner ones being surface inside the
-// skin (a fold, the inside of the mouth): the tape goes round the outermost (largest hull area). With `enclosingOnly` only closed loops count (an
-// open piece, where the mesh was cut off, encloses nothing).
+// skin (a fold, the inside of the mouth): the tape goes round the outermost (largest hull area). With
+// `enclosingOnly` only closed loops count (an open piece, where the mesh was cut off, encloses nothing).
 int pieceAround(const Section& section, double maxRadius, bool enclosingOnly = false);
 
 // Perimeter of the convex hull of a piece's end points (m).

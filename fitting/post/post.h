@@ -52,16 +52,16 @@ struct PostReport {
     std::string joint;  // H-Anim name
     double moved = 0;   // distance the capture centre moved (m)
   };
-  std::vector<JointMove> joints;  // l/r_elbow, l/r_knee
-  std::size_t restFoldsBefore = 0;        // default-pose triangles turned against the generic's, before ...
-  std::size_t restFoldsAfter = 0;         // ... and after untangling (0 unless a warning says otherwise)
-  std::size_t restVerticesUntangled = 0;  // vertices the untangling moved
+  std::vector<JointMove> joints;            // l/r_elbow, l/r_knee
+  std::size_t restFoldsBefore = 0;          // default-pose triangles turned against the generic's, before ...
+  std::size_t restFoldsAfter = 0;           // ... and after untangling (0 unless a warning says otherwise)
+  std::size_t restVerticesUntangled = 0;    // vertices the untangling moved
   std::size_t motionFoldsBefore = 0;        // most triangles only the avatar folds in a frame of the walk ...
   std::size_t motionFoldsAfter = 0;         // ... after untangling in motion
   std::size_t motionVerticesUntangled = 0;  // vertices that untangling moved
-  std::size_t foldsUndone = 0;    // triangles a step would have flipped (their corners reverted)
-  double skinDriftMax = 0;        // largest skin movement caused by the joint moves (m), ~1e-12
-  double ms = 0;                  // time taken
+  std::size_t foldsUndone = 0;              // triangles a step would have flipped (their corners reverted)
+  double skinDriftMax = 0;                  // largest skin movement caused by the joint moves (m), ~1e-12
+  double ms = 0;                            // time taken
   std::vector<std::string> warnings;
 };
 

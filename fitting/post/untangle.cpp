@@ -29,27 +29,11 @@ void smoothAround(const body::GenericBody& generic, const std::vector<std::vecto
   const std::vector<Tri>& tris = generic.skin.triangles;
   const std::vector<Vec3>& base = generic.skin.positions;
   const std::size_t n = rest.size();
-  std::vector<int> ring(n, -1);
-  std::vector<std::uint32_t> frontier;
-  for (std::size_t t = 0; t < tris.size(); ++t) {
-    if (!marked[t]) continue;
-    for (int k = 0; k < 3; ++k)
-      if (ring[tris[t][k]] < 0) {
-        ring[tris[t][k]] = 0;
-        frontier.push_back(tris[t][k]);
-      }
-  }
+  std::vector<std::uint32_t> from;
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    if (marked[t]) from.push_back(static_cast<std::uint32_t>(t));
+  const std::vector<int> ring = refine::ringsFrom(tris, from, nb, rings);
   std::vector<std::uint32_t> inside;
-  for (int r = 1; r <= rings; ++r) {
-    std::vector<std::uint32_t> next;
-    for (std::uint32_t v : frontier)
-      for (std::uint32_t u : nb[v])
-        if (ring[u] < 0) {
-          ring[u] = r;
-          next.push_back(u);
-        }
-    frontier.swap(next);
-  }
   for (std::size_t v = 0; v < n; ++v)
     if (ring[v] >= 0 && !(pinned && (*pinned)[v] && !slideNormals))
       inside.push_back(static_cast<std::uint32_t>(v));

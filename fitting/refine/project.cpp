@@ -341,26 +341,7 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
     const int core = fallback ? 2 + (step - kUntangleSteps) : std::min(step + 1, kMaxUntangleRing);
     const int limit = fallback ? core + kRampRings : core;
     // Edge-ring distance of every vertex from the folded triangles (up to `limit`).
-    std::vector<int> ring(n, -1);
-    std::vector<std::uint32_t> frontier;
-    for (std::uint32_t tri : folded)
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t v = generic.skin.triangles[tri][k];
-        if (ring[v] < 0) {
-          ring[v] = 0;
-          frontier.push_back(v);
-        }
-      }
-    for (int r = 1; r <= limit; ++r) {
-      std::vector<std::uint32_t> next;
-      for (std::uint32_t v : frontier)
-        for (std::uint32_t u : nb[v])
-          if (ring[u] < 0) {
-            ring[u] = r;
-            next.push_back(u);
-          }
-      frontier.swap(next);
-    }
+    const std::vector<int> ring = ringsFrom(generic.skin.triangles, folded, nb, limit);
     if (!fallback) {
       std::vector<std::uint32_t> inside;
       for (std::size_t v = 0; v < n; ++v)

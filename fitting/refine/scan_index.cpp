@@ -66,6 +66,31 @@ std::vector<std::vector<std::uint32_t>> vertexNeighbours(std::size_t vertexCount
   return nb;
 }
 
+std::vector<int> ringsFrom(std::span<const Tri> triangles, std::span<const std::uint32_t> from,
+                           const std::vector<std::vector<std::uint32_t>>& neighbours, int limit) {
+  std::vector<int> ring(neighbours.size(), -1);
+  std::vector<std::uint32_t> frontier;
+  for (std::uint32_t tri : from)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = triangles[tri][k];
+      if (ring[v] < 0) {
+        ring[v] = 0;
+        frontier.push_back(v);
+      }
+    }
+  for (int r = 1; r <= limit; ++r) {
+    std::vector<std::uint32_t> next;
+    for (std::uint32_t v : frontier)
+      for (std::uint32_t u : neighbours[v])
+        if (ring[u] < 0) {
+          ring[u] = r;
+          next.push_back(u);
+        }
+    frontier.swap(next);
+  }
+  return ring;
+}
+
 std::vector<std::uint8_t> segmentAdjacency(const body::GenericBody& generic) {
   const int n = hanim::kJointCount;
   std::vector<std::uint8_t> adj(static_cast<std::size_t>(n) * n, 0);

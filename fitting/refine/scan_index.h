@@ -32,6 +32,11 @@ Result<ScanIndex> buildScanIndex(const Mesh& scan, std::span<const float> confid
 std::vector<std::vector<std::uint32_t>> vertexNeighbours(std::size_t vertexCount,
                                                          std::span<const Tri> triangles);
 
+// Edge-ring distance of every vertex from the corners of the triangles listed, up to `limit` rings (-1
+// beyond): ring 0 the corners themselves, ring r their neighbours r edges away.
+std::vector<int> ringsFrom(std::span<const Tri> triangles, std::span<const std::uint32_t> from,
+                           const std::vector<std::vector<std::uint32_t>>& neighbours, int limit);
+
 // 71x71 matrix (row-major, 1 = adjacent): a segment is adjacent to itself and to every segment it shares a
 // skin vertex with.
 std::vector<std::uint8_t> segmentAdjacency(const body::GenericBody& generic);
