@@ -126,14 +126,17 @@ Result<PostureResult> correctPosture(const body::GenericBody& generic, const Sca
   const double maxAngle = options.postureMaxAngleDeg * kPi / 180.0;
   // The passes over the whole chain, then extremityPosturePasses over the hands and feet alone (a finger
   // reaches its curl a phalanx per pass, each step bounded).
+  // The capture skin: positions and normals only (triangles set once; no UVs or groups copied per level).
+  Mesh skin;
+  skin.triangles = generic.skin.triangles;
   for (int pass = 0; pass < options.postureIterations + options.extremityPosturePasses; ++pass) {
     const bool extremitiesOnly = pass >= options.postureIterations;
-    Mesh skin;
     std::vector<Vec3> centres;
     for (std::size_t j = 0; j < jointIds.size(); ++j) {
       if (extremitiesOnly && !joints[j].extremity) continue;
       if (j == 0 || joints[j].level != joints[j - 1].level || (extremitiesOnly && !joints[j - 1].extremity)) {
-        STATION_ASSIGN_OR_RETURN(skin, avatar::captureMesh(generic, fitted));
+        STATION_ASSIGN_OR_RETURN(skin.positions, avatar::capturePositions(generic, fitted));
+        skin.normals = computeVertexNormals(skin);
         STATION_ASSIGN_OR_RETURN(centres, avatar::captureJointCentres(fitted));
       }
       // With the wide first-pass radius (the costly queries) every other vertex of a large set does.
