@@ -100,9 +100,19 @@ Result<int> reland(const body::GenericBody& generic, const ScanIndex& scan, cons
       trial[cand[i]] = (origins[i] + h.t * dirs[i]).cast<double>();
       moved[cand[i]] = 1;
     }
-    // Corners (and their moved neighbours) of triangles the move folds stay where they were.
+    // Corners (and their moved neighbours) of triangles the move folds stay where they were. Folds the
+    // skin already had before this pass are not the move's doing and do not count.
+    STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> before, foldedTriangles(current));
+    std::vector<std::uint8_t> foldedBefore(generic.skin.triangles.size(), 0);
+    for (std::uint32_t tri : before)
+      foldedBefore[tri] = 1;
+    auto newFolds = [&](const std::vector<Vec3>& pos) -> Result<std::vector<std::uint32_t>> {
+      STATION_ASSIGN_OR_RETURN(std::vector<std::uint32_t> all, foldedTriangles(pos));
+      std::erase_if(all, [&](std::uint32_t tri) { return foldedBefore[tri] != 0; });
+      return all;
+    };
     for (int check = 0; check < 4; ++check) {
-      STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> folded, foldedTriangles(trial));
+      STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> folded, newFolds(trial));
       if (folded.empty()) break;
       bool reverted = false;
       for (std::uint32_t tri : folded)
@@ -120,7 +130,7 @@ Result<int> reland(const body::GenericBody& generic, const ScanIndex& scan, cons
         }
       if (!reverted || check == 3) {
         // Folds this pass cannot remove by reverting its own moves: keep the untangled skin.
-        STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> left, foldedTriangles(trial));
+        STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> left, newFolds(trial));
         if (!left.empty()) {
           trial = current;
           std::fill(moved.begin(), moved.end(), 0);

@@ -220,6 +220,29 @@ TEST(StationSession, WholeSessionFilesReportSessionsAndRefit) {
   EXPECT_EQ(run({"sessions", "show", s.id, "--sessions", s.sessions.string()}).code, kExitNotFound);
 }
 
+// The embedded demo (`make demo`: eight towers at full resolution, the built-in visitor with hair): its
+// photo clone sits 2-3 cm off the scan over the shoulders, so projection folds skin there and untangling
+// refuses it; re-landing must put it back on the scan even though a fold elsewhere (the nape, under the
+// hair) is left for the fall-back. Session 6 left the shoulders off the scan: upper arm p95 13.5 mm, truth
+// -> avatar p95 14.4 mm (re-landing refused every move while any fold remained).
+TEST(StationSession, DemoVisitorsShouldersLandOnTheScan) {
+  const fs::path sessions = freshDir("demo");
+  CliRun result = run({"run", "--sessions", sessions.string(), "--events", "quiet", "--set",
+                       "export.formats=[x3d]", "--set", "report.render_width=160", "--set",
+                       "report.render_height=240", "--set", "export.check_motion=false"});
+  ASSERT_EQ(result.code, kExitOk) << result.err;
+  const std::string id = sessionId(result.out);
+  ASSERT_FALSE(id.empty()) << result.out;
+  auto text = readFile(sessions / id / "report.json");
+  ASSERT_TRUE(text);
+  const json report = json::parse(*text);
+  const json& truth = report["fit"]["truth"];
+  EXPECT_GT(report["fit"]["refine"]["relanded"].get<int>(), 300) << report["fit"]["refine"].dump();
+  EXPECT_LT(truth["avatar_to_truth_by_part"]["upper_arm"]["p95_mm"].get<double>(), 6.0) << truth.dump();
+  EXPECT_LT(truth["truth_to_avatar"]["p95_mm"].get<double>(), 12.5) << truth.dump();
+  fs::remove_all(sessions);
+}
+
 TEST(StationValidate, ListsEveryProblemAtOnce) {
   const fs::path dir = freshDir("validate");
   ASSERT_TRUE(writeFileAtomic(dir / "broken.yaml",
