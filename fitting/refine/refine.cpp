@@ -6,10 +6,13 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "fitting/hanim/hanim.h"
 #include "fitting/refine/stages.h"
 
 namespace station::refine {
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
 
 double msSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -61,6 +64,10 @@ ConfigSchema refineConfigSchema() {
   s.addDouble(p + "extremity_posture_max_normal_angle_deg", d.extremityPostureMaxNormalAngleDeg, 0.0, 90.0,
               "deg",
               "hand/foot posture pairs whose scan normal differs more from the skin normal are ignored");
+  s.addBool(p + "fit_hand_lengths", d.fitHandLengths,
+            "stretch or shorten each hand along its axis so its fingertips reach as far as the scan's");
+  s.addDouble(p + "hand_length_max_change", d.handLengthMaxChange, 0.0, 0.5, "",
+              "largest relative change of a hand's length");
   s.addBool(p + "fit_head", d.fitHead, "fit the head's position, per-axis scale and turn to the scan");
   s.addInt(p + "head_iterations", d.headIterations, 0, 50, "", "head fit rounds");
   s.addDouble(p + "head_min_scale", d.headMinScale, 0.5, 1.0, "", "smallest head scale along an axis");
@@ -115,6 +122,8 @@ Result<RefineOptions> refineOptionsFromConfig(const Config& c) {
   o.postureMaxAngleDeg = c.getDouble(p + "posture_max_angle_deg");
   o.extremityPosturePasses = static_cast<int>(c.getInt(p + "extremity_posture_passes"));
   o.extremityPostureMaxNormalAngleDeg = c.getDouble(p + "extremity_posture_max_normal_angle_deg");
+  o.fitHandLengths = c.getBool(p + "fit_hand_lengths");
+  o.handLengthMaxChange = c.getDouble(p + "hand_length_max_change");
   o.fitHead = c.getBool(p + "fit_head");
   o.headIterations = static_cast<int>(c.getInt(p + "head_iterations"));
   o.headMinScale = c.getDouble(p + "head_min_scale");
@@ -166,6 +175,8 @@ Status checkRefineOptions(const RefineOptions& o) {
     return bad(
         "extremity_min_confidence must be in [0, 1], extremity_max_distance >= 0 and "
         "extremity_max_normal_angle_deg in [0, 180]");
+  if (!(o.handLengthMaxChange >= 0 && o.handLengthMaxChange < 1))
+    return bad("hand_length_max_change must be in [0, 1)");
   if (o.headIterations < 0 || !(o.headMinScale > 0 && o.headMinScale <= 1.0 && o.headMaxScale >= 1.0) ||
       !(o.headStayWeight >= 0))
     return bad(
@@ -226,12 +237,36 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIn
     report.warnings.push_back("alignment found only " + std::to_string(align.correspondences) +
                               " correspondences: is the scan in the world frame and in metres?");
   t0 = std::chrono::steady_clock::now();
+  // Posture over the whole chain, then the hand lengths (before the fingers curl onto the scan: a finger
+  // too long curls to fit), then the passes over the hands and feet alone.
+  const std::vector<Eigen::Quaterniond> before = fitted.pose.rotations;
+  std::vector<PostureResult::Change> changes;
   if (options.correctPosture) {
-    STATION_ASSIGN_OR_RETURN(const PostureResult posture, correctPosture(generic, index, options, fitted));
-    report.postureMaxChangeDeg = posture.maxChangeDeg;
-    for (const PostureResult::Change& c : posture.changes)
-      report.posture.push_back({c.joint, c.angleDeg, c.correspondences});
+    RefineOptions chain = options;
+    chain.extremityPosturePasses = options.fitHandLengths ? 0 : options.extremityPosturePasses;
+    STATION_ASSIGN_OR_RETURN(const PostureResult posture, correctPosture(generic, index, chain, fitted));
+    changes = posture.changes;
     report.iterations += posture.passes;
+  }
+  if (options.fitHandLengths) {
+    STATION_ASSIGN_OR_RETURN(const LengthFitResult lengths, fitHandLengths(generic, index, options, fitted));
+    for (const LengthFitResult::Part& p : lengths.parts)
+      report.lengths.push_back({p.joint, p.scale, p.scanPoints});
+    if (options.correctPosture && options.extremityPosturePasses > 0) {
+      RefineOptions extremities = options;
+      extremities.postureIterations = 0;
+      STATION_ASSIGN_OR_RETURN(const PostureResult posture,
+                               correctPosture(generic, index, extremities, fitted));
+      for (std::size_t j = 0; j < changes.size() && j < posture.changes.size(); ++j)
+        if (posture.changes[j].correspondences > 0) changes[j] = posture.changes[j];
+      report.iterations += posture.passes;
+    }
+  }
+  for (const PostureResult::Change& c : changes) {
+    const int id = *hanim::jointIndex(c.joint);
+    const double deg = before[id].angularDistance(fitted.pose.rotations[id]) * 180.0 / kPi;
+    report.posture.push_back({c.joint, deg, c.correspondences});
+    report.postureMaxChangeDeg = std::max(report.postureMaxChangeDeg, deg);
   }
   report.postureMs = msSince(t0);
   t0 = std::chrono::steady_clock::now();
@@ -293,6 +328,10 @@ std::string refineReportJson(const RefineReport& r) {
   for (const RefineReport::PostureJoint& c : r.posture)
     posture.push_back({{"joint", c.joint}, {"deg", c.angleDeg}, {"pairs", c.correspondences}});
   j["posture"] = posture;
+  nlohmann::json lengths = nlohmann::json::array();
+  for (const RefineReport::Length& l : r.lengths)
+    lengths.push_back({{"joint", l.joint}, {"scale", l.scale}, {"scan_points", l.scanPoints}});
+  j["lengths"] = lengths;
   j["head"] = {{"translation_m", {r.headTranslation.x(), r.headTranslation.y(), r.headTranslation.z()}},
                {"scale", {r.headScale.x(), r.headScale.y(), r.headScale.z()}},
                {"rotation_deg", r.headRotationDeg}};

@@ -41,6 +41,12 @@ struct RefineOptions {
   // foot 16 -> 10 mm, truth -> avatar p95 22 -> 18 mm (tools/bench_chain.py).
   int extremityPosturePasses = 4;                 // passes over the hands and feet alone (0 = none)
   double extremityPostureMaxNormalAngleDeg = 72;  // largest scan/skin normal angle of a hand/foot pair
+  // Hand lengths (after the passes over the whole chain, before those over the hands and feet alone): each
+  // hand stretched or shortened along its axis until its fingertips reach as far as the scan's (a hand too
+  // long otherwise curls its fingers to fit). Whole chain, six bodies: hand p95 8-50 -> 8-17 mm, holes
+  // p95 11-25 -> 11-13 mm (tools/bench_chain.py).
+  bool fitHandLengths = true;
+  double handLengthMaxChange = 0.3;  // the stretch stays within 1 +- this
   // Head fit (after posture): the head translated, scaled per axis and turned onto the scan.
   // Off by default: in whole sessions the photo clone's head is already within ~1 cm and the scan lacks the
   // top and back of the head (dark hair), and this fit then slid and squashed it (head p95 4-14 mm without,
@@ -111,6 +117,13 @@ struct RefineReport {
     std::size_t correspondences = 0;
   };
   std::vector<PostureJoint> posture;
+  // Hand length fit per hand: wrist joint, stretch, scan points used (0 or few: left alone).
+  struct Length {
+    std::string joint;
+    double scale = 1.0;
+    std::size_t scanPoints = 0;
+  };
+  std::vector<Length> lengths;
   Vec3 headTranslation = Vec3::Zero();  // head fit: translation of the head centre (m)
   Vec3 headScale = Vec3::Ones();        // head fit: scale along the skull's x, y, z axes
   double headRotationDeg = 0;           // head fit: turn of the skull joint (degrees)

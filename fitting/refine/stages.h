@@ -68,6 +68,25 @@ struct HeadFitResult {
 Result<HeadFitResult> fitHead(const body::GenericBody& generic, const ScanIndex& scan,
                               const RefineOptions& options, avatar::FittedBody& fitted);
 
+// What the hand length fit changed.
+struct LengthFitResult {
+  struct Part {
+    std::string joint;           // the hand's root: l_wrist or r_wrist
+    double scale = 1.0;          // total stretch along the part's axis (1 = unchanged)
+    std::size_t scanPoints = 0;  // scan points of the part in the last round (too few: left alone)
+    double avatarTipM = 0;       // last round: the skin's tip ahead of the root along the axis (m)
+    double scanTipM = 0;         // last round: the scan's (m)
+  };
+  std::vector<Part> parts;
+};
+// Stretches (or shortens) each hand along its axis (wrist -> mean of its skin) so the skin's farthest
+// point ahead of the wrist reaches as far as the scan's (the 99.5th percentile, along the scan hand's own
+// axis, of the scan points whose closest skin is that hand); a stretch beyond 1 +- handLengthMaxChange
+// (the fingers missing from the scan) leaves the hand alone. Two rounds. Changes the rest shape (skin
+// ahead of the wrist by its weight on the hand, the hand's joint centres).
+Result<LengthFitResult> fitHandLengths(const body::GenericBody& generic, const ScanIndex& scan,
+                                       const RefineOptions& options, avatar::FittedBody& fitted);
+
 // Rotates joint `joint` by the world rotation `delta` about its capture centre (children follow).
 Status rotateJointWorld(avatar::FittedBody& fitted, int joint, const Eigen::Matrix3d& delta);
 

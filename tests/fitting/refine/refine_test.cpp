@@ -474,6 +474,89 @@ TEST(Refine, PostureCurlsTheFingersAndToesOntoTheScan) {
   EXPECT_TRUE(reported) << "l_index3 not fitted";
 }
 
+// The generic body with its left hand `left` times and its right hand `right` times as long (rest shape
+// stretched along the wrist -> hand axis ahead of the wrist, joints with it).
+avatar::FittedBody handsStretched(double left, double right) {
+  avatar::FittedBody f = avatar::genericFitted(generic());
+  for (const auto& [side, factor] : {std::pair<std::string, double>{"l_", left}, {"r_", right}}) {
+    const int wrist = *hanim::jointIndex(side + "wrist");
+    std::vector<double> w(f.restPositions.size(), 0.0);
+    Vec3 sum = Vec3::Zero();
+    double total = 0;
+    for (std::size_t v = 0; v < w.size(); ++v) {
+      for (int k = 0; k < body::kMaxInfluences; ++k)
+        if (hanim::isAncestorOrSelf(wrist, generic().weights[v].joints[k]))
+          w[v] += generic().weights[v].weights[k];
+      if (w[v] >= 0.5) {
+        sum += f.restPositions[v];
+        total += 1;
+      }
+    }
+    const Vec3 c = f.restJointCentres[wrist];
+    const Vec3 axis = (sum / total - c).normalized();
+    for (std::size_t v = 0; v < w.size(); ++v) {
+      const double t = (f.restPositions[v] - c).dot(axis);
+      if (t > 0) f.restPositions[v] += w[v] * (factor - 1) * t * axis;
+    }
+    for (int j = 0; j < hanim::kJointCount; ++j) {
+      const double t = (f.restJointCentres[j] - c).dot(axis);
+      if (j != wrist && hanim::isAncestorOrSelf(wrist, j) && t > 0)
+        f.restJointCentres[j] += (factor - 1) * t * axis;
+    }
+  }
+  return f;
+}
+
+TEST(Refine, HandLengthsReachTheScansFingertips) {
+  // The scan: the generic body with a left hand 12 % longer and a right hand 10 % shorter. The length fit,
+  // from the generic hands, finds both stretches and the fingertips land within a few millimetres.
+  const avatar::FittedBody truthBody = handsStretched(1.12, 0.90);
+  auto scanMesh = avatar::captureMesh(generic(), truthBody);
+  ASSERT_TRUE(scanMesh) << scanMesh.error().toString();
+  auto scan = buildScanIndex(*scanMesh, {});
+  ASSERT_TRUE(scan) << scan.error().toString();
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  auto result = fitHandLengths(generic(), *scan, RefineOptions{}, fitted);
+  ASSERT_TRUE(result) << result.error().toString();
+  ASSERT_EQ(result->parts.size(), 2u);
+  EXPECT_EQ(result->parts[0].joint, "l_wrist");
+  EXPECT_NEAR(result->parts[0].scale, 1.12, 0.02);
+  EXPECT_NEAR(result->parts[1].scale, 0.90, 0.02);
+  EXPECT_GT(result->parts[0].scanPoints, 150u);
+  // Hand skin against the truth, per vertex (same topology).
+  auto fittedPos = avatar::capturePositions(generic(), fitted);
+  auto truthPos = avatar::capturePositions(generic(), truthBody);
+  ASSERT_TRUE(fittedPos && truthPos);
+  double worst = 0;
+  for (std::size_t v = 0; v < fittedPos->size(); ++v)
+    if (generic().regions[v] == body::Region::kHand)
+      worst = std::max(worst, ((*fittedPos)[v] - (*truthPos)[v]).norm());
+  EXPECT_LT(worst, 0.004) << "hand skin up to " << 1000 * worst << " mm off the stretched hands";
+  // Without the fingers in the scan (a hole from the knuckles on) the lengths stay.
+  Mesh noHands = filterTriangles(*scanMesh, [&](std::size_t t) {
+    for (int k = 0; k < 3; ++k) {
+      const body::SkinWeights& w = generic().weights[generic().skin.triangles[t][k]];
+      for (int i = 0; i < body::kMaxInfluences; ++i) {
+        const std::string name(hanim::joints()[w.joints[i]].name);
+        if (w.weights[i] > 0.3f && name.find("_wrist") == std::string::npos &&
+            hanim::isAncestorOrSelf(*hanim::jointIndex("l_wrist"), w.joints[i]))
+          return false;
+        if (w.weights[i] > 0.3f && name.find("_wrist") == std::string::npos &&
+            hanim::isAncestorOrSelf(*hanim::jointIndex("r_wrist"), w.joints[i]))
+          return false;
+      }
+    }
+    return true;
+  });
+  auto holed = buildScanIndex(noHands, {});
+  ASSERT_TRUE(holed);
+  avatar::FittedBody untouched = avatar::genericFitted(generic());
+  auto none = fitHandLengths(generic(), *holed, RefineOptions{}, untouched);
+  ASSERT_TRUE(none);
+  for (const LengthFitResult::Part& p : none->parts)
+    EXPECT_NEAR(p.scale, 1.0, 0.03) << p.joint << " with " << p.scanPoints << " scan points";
+}
+
 TEST(Refine, HeadFitMovesAndScalesTheHead) {
   // The stand-in's head 10 % too small, 2 cm forward and 1 cm low (rest shape, skull joint with it): the
   // head fit brings it back onto the scan (the generic body) before projection.
