@@ -159,6 +159,9 @@ std::string qualityTable(const json& fit, const json& fuse) {
       row("avatar → truth, p95", number(truth["avatar_to_truth"]["p95_mm"], 2) + " mm");
       row("truth → avatar, p95", number(truth["truth_to_avatar"]["p95_mm"], 2) + " mm");
     }
+    if (truth.contains("truth_to_avatar_outer"))
+      row("truth → avatar on its outer surface (cavities left out), p95",
+          number(truth["truth_to_avatar_outer"]["p95_mm"], 2) + " mm");
     if (truth.contains("avatar_to_truth_observed") && truth.contains("avatar_to_truth_holes")) {
       const json &o = truth["avatar_to_truth_observed"], &h = truth["avatar_to_truth_holes"];
       row("avatar → truth on the scan (observed), mean / p95",

@@ -30,6 +30,45 @@ Result<std::vector<double>> pointDistances(const Mesh& from, const Mesh& to, dou
   return d;
 }
 
+std::vector<std::uint8_t> exposedVertices(const Mesh& mesh, int rays, double reach, double minShare) {
+  const std::size_t n = mesh.positions.size();
+  std::vector<std::uint8_t> exposed(n, 1);
+  auto caster = RayCaster::build(mesh);
+  if (!caster || rays < 1) return exposed;
+  const std::vector<Vec3f> normals = mesh.normals.size() == n ? mesh.normals : computeVertexNormals(mesh);
+  // Directions over the upper hemisphere (z up), spread evenly (Fibonacci spiral, heights uniform).
+  std::vector<Eigen::Vector3f> hemisphere;
+  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < rays; ++i) {
+    const double z = 1.0 - (i + 0.5) / rays;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    hemisphere.emplace_back(static_cast<float>(r * std::cos(golden * i)),
+                            static_cast<float>(r * std::sin(golden * i)), static_cast<float>(z));
+  }
+  std::vector<Ray> batch(n * rays);
+  for (std::size_t v = 0; v < n; ++v) {
+    const Eigen::Vector3f nz =
+        normals[v].squaredNorm() > 0 ? Eigen::Vector3f(normals[v].normalized()) : Eigen::Vector3f::UnitY();
+    const Eigen::Vector3f nx = nz.unitOrthogonal(), ny = nz.cross(nx);
+    for (int i = 0; i < rays; ++i) {
+      Ray& ray = batch[v * rays + i];
+      ray.origin = mesh.positions[v].cast<float>();
+      ray.direction = hemisphere[i].x() * nx + hemisphere[i].y() * ny + hemisphere[i].z() * nz;
+      ray.tNear = 1e-4f;  // off the vertex's own triangles
+      ray.tFar = static_cast<float>(reach);
+    }
+  }
+  std::vector<std::uint8_t> blocked(batch.size(), 0);
+  caster->occludedBatch(batch, blocked);
+  for (std::size_t v = 0; v < n; ++v) {
+    int open = 0;
+    for (int i = 0; i < rays; ++i)
+      open += blocked[v * rays + i] ? 0 : 1;
+    exposed[v] = open >= minShare * rays ? 1 : 0;
+  }
+  return exposed;
+}
+
 SurfaceDistances summariseDistances(std::vector<double> d, double tolerance) {
   SurfaceDistances s;
   s.points = d.size();
@@ -50,7 +89,8 @@ SurfaceDistances summariseDistances(std::vector<double> d, double tolerance) {
   return s;
 }
 
-WeightedDistances areaWeightedDistances(const Mesh& mesh, const std::vector<double>& distances) {
+WeightedDistances areaWeightedDistances(const Mesh& mesh, const std::vector<double>& distances,
+                                        std::span<const std::uint8_t> include) {
   WeightedDistances w;
   const std::size_t n = std::min(mesh.positions.size(), distances.size());
   std::vector<double> area(n, 0.0);
@@ -63,6 +103,9 @@ WeightedDistances areaWeightedDistances(const Mesh& mesh, const std::vector<doub
     for (int k = 0; k < 3; ++k)
       area[t[k]] += a;
   }
+  if (include.size() == n)
+    for (std::size_t i = 0; i < n; ++i)
+      if (!include[i]) area[i] = 0;
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) {
     order[i] = i;

@@ -2,7 +2,9 @@
 // Scores against the simulated booth's ground truth: distances from one surface to another (closest points
 // with the ray caster), as mean / RMS / p95 / max and the share within a tolerance.
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -32,7 +34,16 @@ struct WeightedDistances {
   double mean = 0, p95 = 0;  // metres
   double area = 0;           // square metres measured
 };
-WeightedDistances areaWeightedDistances(const Mesh& mesh, const std::vector<double>& distances);
+// `include` (empty or one flag per vertex) leaves out the vertices flagged 0.
+WeightedDistances areaWeightedDistances(const Mesh& mesh, const std::vector<double>& distances,
+                                        std::span<const std::uint8_t> include = {});
+
+// Per vertex of `mesh`: 1 when the vertex lies on the outer surface, 0 inside a cavity no line of sight
+// reaches (the MakeHuman body's mouth and eye sockets: it has no eyes or teeth). A vertex is exposed when at
+// least minShare of `rays` directions spread over its normal's hemisphere leave the mesh without hitting it
+// within `reach` metres (an armpit or the skin between the fingers still sees out).
+std::vector<std::uint8_t> exposedVertices(const Mesh& mesh, int rays = 48, double reach = 0.12,
+                                          double minShare = 0.15);
 
 // Distances from every vertex of `from` to the surface `to`: pointDistances summarised.
 Result<SurfaceDistances> surfaceDistances(const Mesh& from, const Mesh& to, double tolerance,

@@ -131,6 +131,20 @@ Result<json> truthScore(const StageContext& context, const Mesh& avatar, const a
     out[key]["area_mean_mm"] = 1000 * w.mean;
     out[key]["area_p95_mm"] = 1000 * w.p95;
   }
+  // Truth -> avatar on the truth's outer surface only: the MakeHuman body's mouth and eye sockets are
+  // cavities no scanner sees and no avatar has (it has no teeth or eyes to close them).
+  {
+    const std::vector<std::uint8_t> exposed = exposedVertices(truth);
+    std::vector<double> outer;
+    for (std::size_t v = 0; v < fromTruthPoints.size() && v < exposed.size(); ++v)
+      if (exposed[v]) outer.push_back(fromTruthPoints[v]);
+    json& o = out["truth_to_avatar_outer"];
+    o = summariseDistances(outer, 0.008).toJson(0.008);
+    o["cavity_points"] = fromTruthPoints.size() - outer.size();
+    const WeightedDistances w = areaWeightedDistances(truth, fromTruthPoints, exposed);
+    o["area_mean_mm"] = 1000 * w.mean;
+    o["area_p95_mm"] = 1000 * w.p95;
+  }
   // Where the avatar is off: avatar -> truth by body part (the vertex's owning segment).
   const body::GenericBody& generic = body::buildGenericBody();
   if (toTruthPoints.size() == generic.grid.size()) {

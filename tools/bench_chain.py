@@ -40,6 +40,7 @@ def run_one(station, config, sessions, sets):
         "avatar_to_truth_p95_mm": truth["avatar_to_truth"]["p95_mm"],
         "truth_to_avatar_p95_mm": truth["truth_to_avatar"]["p95_mm"],
         "truth_to_avatar_area_p95_mm": truth["truth_to_avatar"].get("area_p95_mm"),
+        "truth_to_avatar_outer": truth.get("truth_to_avatar_outer"),
         "avatar_to_truth_by_part": truth.get("avatar_to_truth_by_part"),
         "avatar_to_truth_observed": truth.get("avatar_to_truth_observed"),
         "avatar_to_truth_holes": truth.get("avatar_to_truth_holes"),
@@ -104,16 +105,19 @@ def main():
     result = {"config": a.config, "photo_only": a.photo_only, "set": a.set, "bodies": rows}
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
     json.dump(result, open(a.out, "w"), indent=2)
-    head = "| body | a→t mean | a→t p95 | observed mean / p95 | holes p95 | t→a p95 (area) | joints | joints −bias | scan % | " + " | ".join(MEASURES) + " | warnings |"
+    head = "| body | a→t mean | a→t p95 | observed mean / p95 | holes p95 | t→a p95 (area) | t→a outer p95 (area) | joints | joints −bias | scan % | " + " | ".join(MEASURES) + " | warnings |"
     print(head + "\n|" + "---|" * (head.count("|") - 1))
     for preset, r in rows.items():
         m = r["measurement_error_mm"]
         scan = 100 * (r["provenance"] or {}).get("scan", 0)
         obs, holes = r["avatar_to_truth_observed"] or {}, r["avatar_to_truth_holes"] or {}
+        outer = r.get("truth_to_avatar_outer") or {}
         print(f"| {preset} | {r['avatar_to_truth_mean_mm']:.1f} | {r['avatar_to_truth_p95_mm']:.1f} | "
               f"{obs.get('mean_mm', float('nan')):.1f} / {obs.get('p95_mm', float('nan')):.1f} | "
               f"{holes.get('p95_mm', float('nan')):.1f} | {r['truth_to_avatar_p95_mm']:.1f} "
-              f"({r['truth_to_avatar_area_p95_mm'] or float('nan'):.1f}) | {r['joints_mean_mm'] or 0:.0f} | "
+              f"({r['truth_to_avatar_area_p95_mm'] or float('nan'):.1f}) | "
+              f"{outer.get('p95_mm', float('nan')):.1f} ({outer.get('area_p95_mm', float('nan')):.1f}) | "
+              f"{r['joints_mean_mm'] or 0:.0f} | "
               f"{r.get('joints_bias_removed_mean_mm', float('nan')):.0f} | {scan:.0f} | " +
               " | ".join(f"{m[k]:+.0f}" if k in m else "" for k in MEASURES) + f" | {len(r['warnings'])} |")
     parts = list(next(iter(rows.values()))["avatar_to_truth_by_part"] or {})

@@ -123,6 +123,12 @@ void checkReportHoldsTheDocumentedFields(const Session& s) {
   EXPECT_GT(observed["points"].get<int>(), 1000) << "most of the visitor is seen by the range heads";
   EXPECT_LT(observed["p95_mm"].get<double>(), holes["p95_mm"].get<double>())
       << "skin on the scan is closer to the truth than the photo shape kept in the holes";
+  // ... truth -> avatar also on the truth's outer surface (the built-in visitor has no cavity).
+  const json& outer = report["fit"]["truth"]["truth_to_avatar_outer"];
+  ASSERT_TRUE(outer.contains("p95_mm")) << report["fit"]["truth"].dump();
+  EXPECT_EQ(outer["points"].get<int>() + outer["cavity_points"].get<int>(),
+            report["fit"]["truth"]["truth_to_avatar"]["points"].get<int>());
+  EXPECT_LT(outer["cavity_points"].get<int>(), outer["points"].get<int>() / 20);
   // ... measurements included: the truth mesh measured the same way, with the truth joints.
   const json& tm = report["fit"]["truth"]["measurements"];
   ASSERT_TRUE(tm.contains("stature") && tm.contains("waist_girth")) << tm.dump();
