@@ -249,7 +249,9 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIn
     report.iterations += posture.passes;
   }
   if (options.fitHandLengths) {
+    const auto l0 = std::chrono::steady_clock::now();
     STATION_ASSIGN_OR_RETURN(const LengthFitResult lengths, fitHandLengths(generic, index, options, fitted));
+    report.lengthsMs = msSince(l0);
     for (const LengthFitResult::Part& p : lengths.parts)
       report.lengths.push_back({p.joint, p.scale, p.scanPoints});
     if (options.correctPosture && options.extremityPosturePasses > 0) {
@@ -336,8 +338,9 @@ std::string refineReportJson(const RefineReport& r) {
                {"scale", {r.headScale.x(), r.headScale.y(), r.headScale.z()}},
                {"rotation_deg", r.headRotationDeg}};
   j["iterations"] = r.iterations;
-  j["ms"] = {{"index", r.indexMs}, {"align", r.alignMs},     {"posture", r.postureMs},
-             {"head", r.headMs},   {"project", r.projectMs}, {"total", r.totalMs}};
+  j["ms"] = {{"index", r.indexMs},     {"align", r.alignMs}, {"posture", r.postureMs},
+             {"lengths", r.lengthsMs}, {"head", r.headMs},   {"project", r.projectMs},
+             {"total", r.totalMs}};
   j["warnings"] = r.warnings;
   return j.dump(2);
 }

@@ -128,7 +128,8 @@ struct RefineReport {
   Vec3 headScale = Vec3::Ones();        // head fit: scale along the skull's x, y, z axes
   double headRotationDeg = 0;           // head fit: turn of the skull joint (degrees)
   int iterations = 0;                   // ICP + posture + projection rounds run
-  double indexMs = 0, alignMs = 0, postureMs = 0, headMs = 0, projectMs = 0, totalMs = 0;  // (ms)
+  double indexMs = 0, alignMs = 0, postureMs = 0, lengthsMs = 0, headMs = 0, projectMs = 0,
+         totalMs = 0;  // (ms; posture includes the hand passes after the length fit, lengths is that fit)
   std::vector<std::string> warnings;  // things the operator should know (low coverage, ...)
 };
 

@@ -153,7 +153,8 @@ void BM_RefinePostMeasure(benchmark::State& state) {
   const RefineBench* b = refineBench(state);
   if (b == nullptr) return;
   const body::GenericBody& g = body::buildGenericBody();
-  double index = 0, refine = 0, post = 0, measure = 0, align = 0, posture = 0, project = 0, cpu = 0;
+  double index = 0, refine = 0, post = 0, measure = 0, align = 0, posture = 0, lengths = 0, project = 0,
+         cpu = 0;
   for (auto _ : state) {
     avatar::FittedBody f = b->start;
     const double cpu0 = processCpuMs();
@@ -180,6 +181,7 @@ void BM_RefinePostMeasure(benchmark::State& state) {
     measure += ms(t3, t4);
     align += rr->alignMs;
     posture += rr->postureMs;
+    lengths += rr->lengthsMs;
     project += rr->projectMs;
   }
   const double n = static_cast<double>(state.iterations());
@@ -187,6 +189,7 @@ void BM_RefinePostMeasure(benchmark::State& state) {
   state.counters["refine_ms"] = refine / n;
   state.counters["align_ms"] = align / n;
   state.counters["posture_ms"] = posture / n;
+  state.counters["lengths_ms"] = lengths / n;
   state.counters["project_ms"] = project / n;
   state.counters["post_ms"] = post / n;
   state.counters["measure_ms"] = measure / n;
