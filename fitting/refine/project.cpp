@@ -169,9 +169,15 @@ Result<std::vector<float>> scanDistances(const body::GenericBody& generic, const
 }
 
 Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const ScanIndex& scan,
-                                       const RefineOptions& options, avatar::FittedBody& fitted) {
+                                       const RefineOptions& options, avatar::FittedBody& fitted,
+                                       std::span<const Vec3> crownAnchor) {
   STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> photo, avatar::capturePositions(generic, fitted));
   const std::size_t n = photo.size();
+  // The skull's skin (weight >= 0.7), whose unseen part keeps the photo clone's place (crownAnchor).
+  std::vector<std::uint8_t> skull(n, 0);
+  if (crownAnchor.size() == n)
+    for (std::uint32_t v : verticesDominatedBy(generic, *hanim::jointIndex("skullbase"), 0.7f))
+      skull[v] = 1;
   const auto nb = vertexNeighbours(n, generic.skin.triangles);
   const std::vector<std::uint8_t> adjacency = segmentAdjacency(generic);
   const std::vector<std::uint8_t> nearBoundary = nearSegmentBoundary(generic, 2);
@@ -276,6 +282,11 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
       if (gate[v] == kAccepted) {
         fixed[v] = 1;
         displacement[v] = hitPoints[v].cast<double>() - photo[v];
+      } else if (skull[v] && gate[v] == kNoHit) {
+        // Nothing scanned there (hair): the photo clone's skull stays where the photos saw it, not where
+        // alignment and the neck's posture moved it (the crown sank 3-8 mm, and the stature with it).
+        fixed[v] = 1;
+        displacement[v] = crownAnchor[v] - photo[v];
       }
     }
     diffuse(nb, fixed, options.blendIterations, displacement);

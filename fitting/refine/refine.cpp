@@ -74,6 +74,9 @@ ConfigSchema refineConfigSchema() {
   s.addDouble(p + "head_max_scale", d.headMaxScale, 1.0, 2.0, "", "largest head scale along an axis");
   s.addDouble(p + "head_stay_weight", d.headStayWeight, 0.0, 10.0, "",
               "weight of head skin without a scan point staying in place (vs 1 per scan pair)");
+  s.addBool(p + "keep_unscanned_crown", d.keepUnscannedCrown,
+            "skull skin no scan reaches (hair) keeps the photo clone's place instead of following the neck's "
+            "posture");
   s.addDouble(p + "max_distance", d.maxDistance, 0.001, 0.5, "m",
               "scan hits farther along the normal are refused");
   s.addDouble(p + "max_normal_angle_deg", d.maxNormalAngleDeg, 0.0, 180.0, "deg",
@@ -129,6 +132,7 @@ Result<RefineOptions> refineOptionsFromConfig(const Config& c) {
   o.headMinScale = c.getDouble(p + "head_min_scale");
   o.headMaxScale = c.getDouble(p + "head_max_scale");
   o.headStayWeight = c.getDouble(p + "head_stay_weight");
+  o.keepUnscannedCrown = c.getBool(p + "keep_unscanned_crown");
   o.maxDistance = c.getDouble(p + "max_distance");
   o.maxNormalAngleDeg = c.getDouble(p + "max_normal_angle_deg");
   o.minConfidence = c.getDouble(p + "min_confidence");
@@ -226,6 +230,7 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIn
     report.totalMs = msSince(start);
     return report;
   }
+  STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> photoCapture, avatar::capturePositions(generic, fitted));
   auto t0 = std::chrono::steady_clock::now();
   STATION_ASSIGN_OR_RETURN(const AlignResult align, alignToScan(generic, index, options, fitted));
   report.alignMs = msSince(t0);
@@ -281,7 +286,10 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIn
   }
   report.headMs = msSince(t0);
   t0 = std::chrono::steady_clock::now();
-  STATION_ASSIGN_OR_RETURN(const ProjectionResult proj, projectToScan(generic, index, options, fitted));
+  STATION_ASSIGN_OR_RETURN(const ProjectionResult proj,
+                           projectToScan(generic, index, options, fitted,
+                                         options.keepUnscannedCrown ? std::span<const Vec3>(photoCapture)
+                                                                    : std::span<const Vec3>()));
   report.projectMs = msSince(t0);
   report.iterations += proj.rounds;
   const double n = static_cast<double>(fitted.provenance.size());

@@ -102,8 +102,11 @@ struct ProjectionResult {
 // rounds, diffuses displacement into refused vertices, resolves folds (untangling, then the photo shape as
 // the last resort), lands the untangled skin on the scan again where that folds nothing, sets provenance
 // and scanDistance, and stores the result as restPositions (exact inverse skinning).
+// crownAnchor (empty, or the capture skin before alignment and posture): skull skin with no scan hit at
+// all keeps that place (the photo clone's crown) instead of following the head's posture.
 Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const ScanIndex& scan,
-                                       const RefineOptions& options, avatar::FittedBody& fitted);
+                                       const RefineOptions& options, avatar::FittedBody& fitted,
+                                       std::span<const Vec3> crownAnchor = {});
 
 // Signed distance along each vertex normal of the capture skin to the scan (nearest hit both ways within
 // maxDistance; NaN where none).

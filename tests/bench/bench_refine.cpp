@@ -338,9 +338,14 @@ Result<Image<std::uint8_t>> preview(const Mesh& mesh) {
 }
 
 // The refinement options of every case: the product's defaults, unless --fit-head asks for the head fit
-// (off by default: see docs/refine/README.md; the stand-in's head starts 25-40 mm off, a photo clone's not).
+// (off by default: see docs/refine/README.md; the stand-in's head starts 25-40 mm off, a photo clone's not),
+// except the unscanned crown: the stand-in is no photo clone, its crown is not where photos saw it.
 refine::RefineOptions& benchRefineOptions() {
-  static refine::RefineOptions options;
+  static refine::RefineOptions options = [] {
+    refine::RefineOptions o;
+    o.keepUnscannedCrown = false;
+    return o;
+  }();
   return options;
 }
 

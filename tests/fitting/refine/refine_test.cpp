@@ -557,6 +557,48 @@ TEST(Refine, HandLengthsReachTheScansFingertips) {
     EXPECT_NEAR(p.scale, 1.0, 0.03) << p.joint << " with " << p.scanPoints << " scan points";
 }
 
+TEST(Refine, UnscannedCrownKeepsThePhotoClonesPlace) {
+  // The scan lacks the top of the head (hair the range heads lose). Projection is given the photo clone's
+  // capture skin as it was before alignment and posture, here 6 mm higher than the body it refines: the
+  // crown, which nothing scanned, goes there; the face and the rest stay on the scan.
+  const Mesh full = genericScan(0.0);
+  double top = -1e9;
+  for (const Vec3& p : full.positions)
+    top = std::max(top, p.y());
+  const Mesh scan = filterTriangles(
+      full, [&](std::size_t t) { return full.positions[full.triangles[t][0]].y() < top - 0.06; });
+  auto index = buildScanIndex(scan, {});
+  ASSERT_TRUE(index) << index.error().toString();
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  std::vector<Vec3> anchor = generic().skin.positions;
+  for (Vec3& p : anchor)
+    p.y() += 0.006;
+  auto without = fitted;
+  ASSERT_TRUE(projectToScan(generic(), *index, projectionOnly(), without));
+  auto result = projectToScan(generic(), *index, projectionOnly(), fitted, anchor);
+  ASSERT_TRUE(result) << result.error().toString();
+  auto pos = avatar::capturePositions(generic(), fitted);
+  auto plain = avatar::capturePositions(generic(), without);
+  ASSERT_TRUE(pos && plain);
+  double crownRise = 0, plainRise = 0, bodyMove = 0;
+  int crown = 0, body = 0;
+  for (std::size_t v = 0; v < pos->size(); ++v) {
+    const double y = generic().skin.positions[v].y();
+    if (y > top - 0.02) {
+      crownRise += (*pos)[v].y() - y;
+      plainRise += (*plain)[v].y() - y;
+      ++crown;
+    } else if (y < top - 0.3) {
+      bodyMove += ((*pos)[v] - generic().skin.positions[v]).norm();
+      ++body;
+    }
+  }
+  ASSERT_GT(crown, 10);
+  EXPECT_NEAR(crownRise / crown, 0.006, 0.001) << "the unscanned crown keeps the anchor's height";
+  EXPECT_NEAR(plainRise / crown, 0.0, 0.001) << "without an anchor it keeps the refined body's";
+  EXPECT_LT(bodyMove / body, 0.0005) << "the scanned body stays on the scan";
+}
+
 TEST(Refine, HeadFitMovesAndScalesTheHead) {
   // The stand-in's head 10 % too small, 2 cm forward and 1 cm low (rest shape, skull joint with it): the
   // head fit brings it back onto the scan (the generic body) before projection.
