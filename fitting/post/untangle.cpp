@@ -179,6 +179,7 @@ Status untangleInMotion(const body::GenericBody& generic, avatar::FittedBody& fi
   std::vector<std::uint8_t> moved(n, 0), pinned(n, 0);
   for (std::size_t v = 0; v < n; ++v)
     pinned[v] = fitted.provenance[v] == avatar::Provenance::kScan ? 1 : 0;
+  const std::vector<Vec3> start = fitted.restPositions;
   STATION_ASSIGN_OR_RETURN(
       const avatar::MotionFoldCheck check,
       avatar::MotionFoldCheck::prepare(generic, fitted.restJointCentres, *walk, 1, true));
@@ -222,7 +223,11 @@ Status untangleInMotion(const body::GenericBody& generic, avatar::FittedBody& fi
     STATION_ASSIGN_OR_RETURN(const avatar::MotionFolds folds, check.run(fitted.restPositions));
     report.motionFoldsAfter = folds.worstFolded;
   }
-  report.motionVerticesUntangled = static_cast<std::size_t>(std::count(moved.begin(), moved.end(), 1));
+  // The vertices a kept step moved (a rejected step, or corners put back, moved nothing).
+  std::size_t untangled = 0;
+  for (std::size_t v = 0; v < n; ++v)
+    untangled += fitted.restPositions[v] != start[v] ? 1 : 0;
+  report.motionVerticesUntangled = untangled;
   return {};
 }
 

@@ -290,6 +290,11 @@ TEST(Post, SkinTheWalkFoldsIsUntangledInMotion) {
   EXPECT_GT(report->motionFoldsBefore, 5u) << "the squeezed skin folds when the knee bends";
   EXPECT_EQ(report->motionFoldsAfter, 0u);
   EXPECT_GT(report->motionVerticesUntangled, 0u);
+  std::size_t changed = 0;  // every post step together moved these (the untangled ones among them)
+  for (std::size_t v = 0; v < before.size(); ++v)
+    changed += fitted.restPositions[v] != before[v] ? 1 : 0;
+  EXPECT_LE(report->motionVerticesUntangled, changed)
+      << "only vertices whose place changed count as untangled";
   const std::vector<std::uint8_t> now =
       turnedTriangles(g.skin.triangles, g.skin.positions, fitted.restPositions);
   EXPECT_EQ(std::count(now.begin(), now.end(), 1), 0) << "and nothing turns over standing";
