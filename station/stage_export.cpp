@@ -1,6 +1,7 @@
 // The export stage: the fitted avatar (body/fit.json) in the default pose with its texture and motion as
 // .wrl / .x3d / .glb, the capture-pose PLY with provenance colours, preview renders, and the report.
 #include <chrono>
+#include <cstdio>
 #include <system_error>
 
 #include "acquisition/fusion/fusion.h"
@@ -23,6 +24,13 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
+
+// Seconds with two decimals.
+std::string secondsText(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", seconds);
+  return text;
+}
 
 // One vertex per triangle corner with the generic body's per-corner UVs, so a textured render has no
 // seams where a vertex sits on the border of two atlas rectangles.
@@ -147,8 +155,8 @@ json motionFoldsJson(const avatar::MotionFolds& folds, const animation::Motion& 
       segments += (segments.empty() ? "" : ", ") + segment + " " + std::to_string(n);
     j["warning"] =
         "the avatar folds " + std::to_string(folds.worstFolded) + " triangles the generic body does not at " +
-        std::to_string(static_cast<double>(folds.worstFrame) / motion.fps).substr(0, 5) + " s of motion '" +
-        motion.name + "' (" + segments + "; " + std::to_string(folds.framesWithFolds) + " of " +
+        secondsText(static_cast<double>(folds.worstFrame) / motion.fps) + " s of motion '" + motion.name +
+        "' (" + segments + "; " + std::to_string(folds.framesWithFolds) + " of " +
         std::to_string(folds.framesChecked) +
         " frames fold): look at those segments in the viewer; re-fit or re-scan if they look wrong";
   }

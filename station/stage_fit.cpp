@@ -112,6 +112,11 @@ json measurementErrors(const Mesh& truth, const Mesh& avatar, const json& truthJ
   return out;
 }
 
+// The short form of a distance summary: points, mean and p95 (mm).
+json pointsMeanP95(const SurfaceDistances& s) {
+  return {{"points", s.points}, {"mean_mm", 1000 * s.mean}, {"p95_mm", 1000 * s.p95}};
+}
+
 // Avatar against the truth (simulated sessions): surface distances both ways, joint centres and
 // measurements.
 Result<json> truthScore(const StageContext& context, const Mesh& avatar, const avatar::FittedBody& fitted,
@@ -157,7 +162,7 @@ Result<json> truthScore(const StageContext& context, const Mesh& avatar, const a
     json parts = json::object();
     for (auto& [part, d] : byPart) {
       const SurfaceDistances s = summariseDistances(std::move(d), 0.002);
-      parts[part] = {{"points", s.points}, {"mean_mm", 1000 * s.mean}, {"p95_mm", 1000 * s.p95}};
+      parts[part] = pointsMeanP95(s);
     }
     out["avatar_to_truth_by_part"] = parts;
     // Observed regions (skin projected onto the scan) and holes (every other vertex: photo shape kept,
@@ -168,7 +173,7 @@ Result<json> truthScore(const StageContext& context, const Mesh& avatar, const a
     for (auto [key, d] : {std::pair<const char*, std::vector<double>*>{"avatar_to_truth_observed", &observed},
                           {"avatar_to_truth_holes", &holes}}) {
       const SurfaceDistances s = summariseDistances(std::move(*d), 0.002);
-      out[key] = {{"points", s.points}, {"mean_mm", 1000 * s.mean}, {"p95_mm", 1000 * s.p95}};
+      out[key] = pointsMeanP95(s);
     }
   }
   const fs::path joints = context.layout.truth() / "joints.json";
