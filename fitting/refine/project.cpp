@@ -67,8 +67,9 @@ void smooth(const body::GenericBody& generic, const std::vector<std::vector<std:
 enum Gate : std::uint8_t { kAccepted, kNoHit, kNormal, kConfidence, kSegment, kStep, kFeatureGate };
 
 // See projectToScan: moves candidate vertices (not feature, untangled or refused as spikes) onto the scan
-// along their current normal within options.relandDistance, keeping those whose move folds a triangle
-// where they were. Returns how many vertices landed; their gate becomes kAccepted.
+// along their current normal within options.relandDistance. A move that folds a triangle (with those of
+// the triangle's other corners and their neighbours) is halved, twice at most, then undone. Returns how
+// many vertices landed all the way; their gate becomes kAccepted (the half-way ones keep theirs).
 template <typename FoldCheck>
 Result<int> reland(const body::GenericBody& generic, const ScanIndex& scan, const RefineOptions& options,
                    const std::vector<std::vector<std::uint32_t>>& nb,
@@ -100,6 +101,7 @@ Result<int> reland(const body::GenericBody& generic, const ScanIndex& scan, cons
       trial[cand[i]] = (origins[i] + h.t * dirs[i]).cast<double>();
       moved[cand[i]] = 1;
     }
+    const auto gated = std::count(moved.begin(), moved.end(), std::uint8_t{1});
     // Corners (and their moved neighbours) of triangles the move folds stay where they were. Folds the
     // skin already had before this pass are not the move's doing and do not count.
     STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> before, foldedTriangles(current));
@@ -111,24 +113,33 @@ Result<int> reland(const body::GenericBody& generic, const ScanIndex& scan, cons
       std::erase_if(all, [&](std::uint32_t tri) { return foldedBefore[tri] != 0; });
       return all;
     };
-    for (int check = 0; check < 4; ++check) {
+    // A move that folds is halved first (the skin gets half-way there), then undone.
+    std::vector<std::uint8_t> halved(n, 0);
+    for (int check = 0; check < 6; ++check) {
       STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> folded, newFolds(trial));
       if (folded.empty()) break;
       bool reverted = false;
+      std::vector<std::uint8_t> seen(n, 0);
       for (std::uint32_t tri : folded)
         for (int k = 0; k < 3; ++k) {
           const std::uint32_t v = generic.skin.triangles[tri][k];
           auto revert = [&](std::uint32_t u) {
-            if (!moved[u]) return;
+            if (!moved[u] || seen[u]) return;
+            seen[u] = 1;
+            reverted = true;
+            if (halved[u] < 2) {
+              ++halved[u];
+              trial[u] = current[u] + 0.5 * (trial[u] - current[u]);
+              return;
+            }
             moved[u] = 0;
             trial[u] = current[u];
-            reverted = true;
           };
           revert(v);
           for (std::uint32_t u : nb[v])
             revert(u);
         }
-      if (!reverted || check == 3) {
+      if (!reverted || check == 5) {
         // Folds this pass cannot remove by reverting its own moves: keep the untangled skin.
         STATION_ASSIGN_OR_RETURN(const std::vector<std::uint32_t> left, newFolds(trial));
         if (!left.empty()) {
@@ -138,9 +149,13 @@ Result<int> reland(const body::GenericBody& generic, const ScanIndex& scan, cons
         break;
       }
     }
+    logger("refine")->debug(
+        "re-landing pass {}: {} candidates, {} within the gates, {} moved, {} of them half-way", pass,
+        cand.size(), gated, std::count(moved.begin(), moved.end(), std::uint8_t{1}),
+        std::count_if(halved.begin(), halved.end(), [](std::uint8_t h) { return h > 0; }));
     int landed = 0;
     for (std::size_t v = 0; v < n; ++v)
-      if (moved[v]) {
+      if (moved[v] && !halved[v]) {
         gate[v] = kAccepted;
         landedOnce[v] = 1;
         ++landed;
