@@ -13,10 +13,11 @@
 namespace station::refine {
 namespace {
 
-constexpr double kTipPercentile = 0.995;     // the tip: this share of the part's points lies behind it
-constexpr double kMaxOwnerDistance = 0.03;   // a scan point counts for the part within this of its skin (m)
-constexpr std::size_t kMinScanPoints = 150;  // fewer scan points of the part: its length is left alone
-constexpr int kRounds = 2;                   // measure, scale, measure again
+constexpr double kTipPercentile = 0.995;      // the tip: this share of the part's points lies behind it
+constexpr double kMaxOwnerDistance = 0.03;    // a scan point counts for the part within this of its skin (m)
+constexpr std::size_t kMinScanPoints = 150;   // fewer scan points of the part: its length is left alone
+constexpr int kRounds = 2;                    // measure, scale, measure again
+constexpr std::size_t kMaxCandidates = 4000;  // scan points near a hand looked at, at most
 
 // The parts' roots. (The feet were tried too: their toes reached the scan's, truth -> avatar improved by
 // 0.3 mm per area, but avatar -> truth on the feet worsened by 0.3-2.2 mm p95; left out.)
@@ -51,9 +52,10 @@ Result<LengthFitResult> fitHandLengths(const body::GenericBody& generic, const S
       if (hanim::isAncestorOrSelf(root, j)) partOf[j] = static_cast<int>(p);
     std::vector<double> w(n, 0.0);
     for (std::size_t v = 0; v < n; ++v)
-      for (int k = 0; k < body::kMaxInfluences; ++k)
-        if (partOf[generic.weights[v].joints[k]] == static_cast<int>(p))
-          w[v] += generic.weights[v].weights[k];
+      for (int k = 0; k < body::kMaxInfluences; ++k) {
+        const int joint = generic.weights[v].joints[k];  // -1: unused influence
+        if (joint >= 0 && partOf[joint] == static_cast<int>(p)) w[v] += generic.weights[v].weights[k];
+      }
     weight.push_back(std::move(w));
     result.parts.push_back({kParts[p], 1.0, 0, 0.0, 0.0});
   }
@@ -90,6 +92,14 @@ Result<LengthFitResult> fitHandLengths(const body::GenericBody& generic, const S
         if (t < 0.2 * avatarTip || t > (1.0 + 2 * options.handLengthMaxChange) * avatarTip) continue;
         if ((d - t * axis).norm() > 0.8 * avatarTip) continue;
         candidates.push_back(s.positions[i].cast<float>());
+      }
+      // A dense scan holds tens of thousands of points on a hand: a few thousand measure its tip.
+      if (candidates.size() > kMaxCandidates) {
+        const std::size_t stride = (candidates.size() + kMaxCandidates - 1) / kMaxCandidates;
+        std::vector<Vec3f> fewer;
+        for (std::size_t i = 0; i < candidates.size(); i += stride)
+          fewer.push_back(candidates[i]);
+        candidates.swap(fewer);
       }
       std::vector<ClosestPoint> owner(candidates.size());
       skinCaster.closestPoints(candidates, static_cast<float>(kMaxOwnerDistance), owner);

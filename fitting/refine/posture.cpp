@@ -2,6 +2,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "core/log.h"
@@ -104,7 +105,8 @@ Status rotateJointWorld(avatar::FittedBody& fitted, int joint, const Eigen::Matr
 }
 
 Result<PostureResult> correctPosture(const body::GenericBody& generic, const ScanIndex& scan,
-                                     const RefineOptions& options, avatar::FittedBody& fitted) {
+                                     const RefineOptions& options, avatar::FittedBody& fitted,
+                                     const std::function<Status()>& afterChain) {
   PostureResult result;
   std::vector<std::vector<std::uint32_t>> sets;
   std::vector<int> jointIds;
@@ -129,8 +131,13 @@ Result<PostureResult> correctPosture(const body::GenericBody& generic, const Sca
   // The capture skin: positions and normals only (triangles set once; no UVs or groups copied per level).
   Mesh skin;
   skin.triangles = generic.skin.triangles;
+  bool afterChainDone = false;
   for (int pass = 0; pass < options.postureIterations + options.extremityPosturePasses; ++pass) {
     const bool extremitiesOnly = pass >= options.postureIterations;
+    if (pass == options.postureIterations && afterChain) {
+      STATION_TRY(afterChain());
+      afterChainDone = true;
+    }
     std::vector<Vec3> centres;
     for (std::size_t j = 0; j < jointIds.size(); ++j) {
       if (extremitiesOnly && !joints[j].extremity) continue;
@@ -206,6 +213,7 @@ Result<PostureResult> correctPosture(const body::GenericBody& generic, const Sca
     }
     ++result.passes;
   }
+  if (!afterChainDone && afterChain) STATION_TRY(afterChain());
   for (std::size_t j = 0; j < jointIds.size(); ++j) {
     const int id = jointIds[j];
     const double deg = start[id].angularDistance(fitted.pose.rotations[id]) * 180.0 / kPi;

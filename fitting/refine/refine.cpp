@@ -246,28 +246,22 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIn
   // too long curls to fit), then the passes over the hands and feet alone.
   const std::vector<Eigen::Quaterniond> before = fitted.pose.rotations;
   std::vector<PostureResult::Change> changes;
-  if (options.correctPosture) {
-    RefineOptions chain = options;
-    chain.extremityPosturePasses = options.fitHandLengths ? 0 : options.extremityPosturePasses;
-    STATION_ASSIGN_OR_RETURN(const PostureResult posture, correctPosture(generic, index, chain, fitted));
-    changes = posture.changes;
-    report.iterations += posture.passes;
-  }
-  if (options.fitHandLengths) {
+  auto fitLengths = [&]() -> Status {
+    if (!options.fitHandLengths) return Status{};
     const auto l0 = std::chrono::steady_clock::now();
     STATION_ASSIGN_OR_RETURN(const LengthFitResult lengths, fitHandLengths(generic, index, options, fitted));
     report.lengthsMs = msSince(l0);
     for (const LengthFitResult::Part& p : lengths.parts)
       report.lengths.push_back({p.joint, p.scale, p.scanPoints});
-    if (options.correctPosture && options.extremityPosturePasses > 0) {
-      RefineOptions extremities = options;
-      extremities.postureIterations = 0;
-      STATION_ASSIGN_OR_RETURN(const PostureResult posture,
-                               correctPosture(generic, index, extremities, fitted));
-      for (std::size_t j = 0; j < changes.size() && j < posture.changes.size(); ++j)
-        if (posture.changes[j].correspondences > 0) changes[j] = posture.changes[j];
-      report.iterations += posture.passes;
-    }
+    return Status{};
+  };
+  if (options.correctPosture) {
+    STATION_ASSIGN_OR_RETURN(const PostureResult posture,
+                             correctPosture(generic, index, options, fitted, fitLengths));
+    changes = posture.changes;
+    report.iterations += posture.passes;
+  } else {
+    STATION_TRY(fitLengths());
   }
   for (const PostureResult::Change& c : changes) {
     const int id = *hanim::jointIndex(c.joint);

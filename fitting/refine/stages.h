@@ -2,6 +2,7 @@
 // The three refinement stages, callable one by one (refineToScan runs them in order): alignment, posture
 // correction and projection. Each works on the fitted body's capture pose and updates it in place.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -48,8 +49,11 @@ struct PostureResult {
 // phalanx by phalanx) about their capture centres so the vertices their bone moves (weight >= 0.7) fit the
 // scan (point-to-plane, damped against twist). The hands and feet get extremityPosturePasses more passes
 // of their own.
+// afterChain (optional) runs between the passes over the whole chain and those over the hands and feet
+// (refineToScan fits the hand lengths there).
 Result<PostureResult> correctPosture(const body::GenericBody& generic, const ScanIndex& scan,
-                                     const RefineOptions& options, avatar::FittedBody& fitted);
+                                     const RefineOptions& options, avatar::FittedBody& fitted,
+                                     const std::function<Status()>& afterChain = {});
 
 // What the head fit changed.
 struct HeadFitResult {

@@ -484,9 +484,10 @@ avatar::FittedBody handsStretched(double left, double right) {
     Vec3 sum = Vec3::Zero();
     double total = 0;
     for (std::size_t v = 0; v < w.size(); ++v) {
-      for (int k = 0; k < body::kMaxInfluences; ++k)
-        if (hanim::isAncestorOrSelf(wrist, generic().weights[v].joints[k]))
-          w[v] += generic().weights[v].weights[k];
+      for (int k = 0; k < body::kMaxInfluences; ++k) {
+        const int joint = generic().weights[v].joints[k];
+        if (joint >= 0 && hanim::isAncestorOrSelf(wrist, joint)) w[v] += generic().weights[v].weights[k];
+      }
       if (w[v] >= 0.5) {
         sum += f.restPositions[v];
         total += 1;
@@ -537,13 +538,11 @@ TEST(Refine, HandLengthsReachTheScansFingertips) {
     for (int k = 0; k < 3; ++k) {
       const body::SkinWeights& w = generic().weights[generic().skin.triangles[t][k]];
       for (int i = 0; i < body::kMaxInfluences; ++i) {
-        const std::string name(hanim::joints()[w.joints[i]].name);
-        if (w.weights[i] > 0.3f && name.find("_wrist") == std::string::npos &&
-            hanim::isAncestorOrSelf(*hanim::jointIndex("l_wrist"), w.joints[i]))
-          return false;
-        if (w.weights[i] > 0.3f && name.find("_wrist") == std::string::npos &&
-            hanim::isAncestorOrSelf(*hanim::jointIndex("r_wrist"), w.joints[i]))
-          return false;
+        const int joint = w.joints[i];
+        if (joint < 0 || w.weights[i] <= 0.3f) continue;
+        if (std::string(hanim::joints()[joint].name).find("_wrist") != std::string::npos) continue;
+        for (const char* wrist : {"l_wrist", "r_wrist"})
+          if (hanim::isAncestorOrSelf(*hanim::jointIndex(wrist), joint)) return false;
       }
     }
     return true;
