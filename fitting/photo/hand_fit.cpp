@@ -11,10 +11,13 @@
 namespace station::photo {
 namespace {
 
-constexpr int kWrist[2] = {27, 51};     // l_wrist, r_wrist
-constexpr int kHandLast[2] = {46, 70};  // the hand's joints: wrist .. last finger joint
+constexpr int kWrist[2] = {27, 51};      // l_wrist, r_wrist
+constexpr int kHandLast[2] = {46, 70};   // the hand's joints: wrist .. last finger joint
+constexpr int kThumb[2] = {28, 52};      // l_thumb1, r_thumb1 (carpometacarpal)
+constexpr int kThumbLast[2] = {30, 54};  // .. l_thumb3, r_thumb3
+constexpr double kMaxThumbTurnDeg = 90.0;
 // Coordinate descent steps (degrees about world x, y, z): coarse to fine.
-constexpr double kSteps[] = {8.0, 4.0, 2.0};
+constexpr double kSteps[] = {16.0, 8.0, 4.0, 2.0};
 
 // The silhouette mismatch of one view in a window around one hand: the rest of the body rasterised once,
 // the hand's triangles per candidate turn.
@@ -106,50 +109,62 @@ Eigen::Matrix3d turn(const Eigen::Vector3d& degrees) {
   return Eigen::AngleAxisd(a * M_PI / 180.0, degrees / a).toRotationMatrix();
 }
 
-}  // namespace
-
-Result<HandFitReport> fitHands(const body::GenericBody& generic, const HandView& front, const HandView& left,
-                               const HandView& right, double maxTurnDeg, avatar::FittedBody& fitted,
-                               std::vector<Vec3>& capture) {
-  HandFitReport report;
+// One turn per side (0 = left, 1 = right) of the skin driven by joints first[s]..last[s] (a joint and its
+// descendants, which must have identity rotations below `first`) about the centre of joint first[s], by
+// coordinate descent on the silhouette mismatch in a window around that part (front view, the part's own
+// side view and the other side view, where the part is seen behind the body's other side). The turns go into
+// fitted.pose and `capture` is recomputed.
+struct TurnResult {
+  double turnDeg[2] = {0, 0};
+  long before[2] = {0, 0}, after[2] = {0, 0};
+};
+Result<TurnResult> turnParts(const body::GenericBody& generic, const HandView& front, const HandView& left,
+                             const HandView& right, const int first[2], const int last[2], double maxTurnDeg,
+                             avatar::FittedBody& fitted, std::vector<Vec3>& capture) {
+  TurnResult report;
   STATION_ASSIGN_OR_RETURN(std::vector<Eigen::Isometry3d> world, avatar::captureJointWorld(fitted));
   const std::size_t n = capture.size();
-  // The two hands in parallel (each reads the capture, writes only its own turn: degrees about world x, y,
-  // z). (A size change about the wrist as well was tried: side IoU +0.004, but the surface 0.15 mm farther
-  // from the truth; the photos' hands differ in the fingers' spread and curl, not in size.)
+  // The two sides in parallel (each reads the capture, writes only its own turn: degrees about world x, y,
+  // z).
   Eigen::Vector3d found[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   auto fitOne = [&](int s) {
-    // Hand weight per vertex: the skin weight of the wrist and finger joints. With identity wrist and finger
-    // rotations every hand joint moves like the wrist, so turning the hand by Q about the wrist centre c
-    // moves a vertex of hand weight w to p + w (Q - I)(p - c) (exact for LBS).
+    // Part weight per vertex: the skin weight of its joints. With identity rotations below first[s] every
+    // joint of the part moves like first[s], so turning the part by Q about its centre c moves a vertex of
+    // part weight w to p + w (Q - I)(p - c) (exact for LBS).
     std::vector<double> weight(n, 0.0);
-    std::vector<std::uint32_t> hand;
+    std::vector<std::uint32_t> part;
     for (std::size_t i = 0; i < n; ++i) {
       const body::SkinWeights& sw = generic.weights[i];
       for (int k = 0; k < body::kMaxInfluences; ++k)
-        if (sw.joints[k] >= kWrist[s] && sw.joints[k] <= kHandLast[s]) weight[i] += sw.weights[k];
-      if (weight[i] > 0) hand.push_back(static_cast<std::uint32_t>(i));
+        if (sw.joints[k] >= first[s] && sw.joints[k] <= last[s]) weight[i] += sw.weights[k];
+      if (weight[i] > 0) part.push_back(static_cast<std::uint32_t>(i));
     }
-    if (hand.empty()) return;
-    const Vec3 c = world[kWrist[s]].translation();
+    if (part.empty()) return;
+    const Vec3 c = world[first[s]].translation();
     double reach = 0;
-    for (std::uint32_t i : hand)
+    for (std::uint32_t i : part)
       reach = std::max(reach, (capture[i] - c).norm());
     const HandView& own = s == 0 ? (left.camera ? left : right) : (right.camera ? right : left);
-    HandWindow windows[2] = {HandWindow(front, capture, generic.skin.triangles, weight, c, reach * 1.1),
-                             HandWindow(own, capture, generic.skin.triangles, weight, c, reach * 1.1)};
-    if (!windows[0].active() && !windows[1].active()) return;
-    std::vector<Vec3> moved(hand.size());
+    const HandView& other = &own == &left ? right : left;
+    HandWindow windows[3] = {HandWindow(front, capture, generic.skin.triangles, weight, c, reach * 1.1),
+                             HandWindow(own, capture, generic.skin.triangles, weight, c, reach * 1.1),
+                             HandWindow(other, capture, generic.skin.triangles, weight, c, reach * 1.1)};
+    if (!windows[0].active() && !windows[1].active() && !windows[2].active()) return;
+    std::vector<Vec3> moved(part.size());
     auto cost = [&](const Eigen::Vector3d& deg) {
       const Eigen::Matrix3d Q = turn(deg) - Eigen::Matrix3d::Identity();
-      for (std::size_t k = 0; k < hand.size(); ++k)
-        moved[k] = capture[hand[k]] + weight[hand[k]] * (Q * (capture[hand[k]] - c));
-      return windows[0].mismatch(hand, moved) + windows[1].mismatch(hand, moved);
+      for (std::size_t k = 0; k < part.size(); ++k)
+        moved[k] = capture[part[k]] + weight[part[k]] * (Q * (capture[part[k]] - c));
+      long e = 0;
+      for (HandWindow& w : windows)
+        e += w.mismatch(part, moved);
+      return e;
     };
     Eigen::Vector3d best = Eigen::Vector3d::Zero();
     long bestCost = cost(best);
-    report.mismatchBefore[s] = bestCost;
+    report.before[s] = bestCost;
     for (double step : kSteps) {
+      if (step > maxTurnDeg / 4) continue;
       for (bool improved = true; improved;) {
         improved = false;
         for (int axis = 0; axis < 3; ++axis) {
@@ -167,7 +182,7 @@ Result<HandFitReport> fitHands(const body::GenericBody& generic, const HandView&
         }
       }
     }
-    report.mismatchAfter[s] = bestCost;
+    report.after[s] = bestCost;
     found[s] = best;
   };
   parallelFor(2, 1, [&](std::size_t begin, std::size_t end) {
@@ -179,16 +194,39 @@ Result<HandFitReport> fitHands(const body::GenericBody& generic, const HandView&
     const Eigen::Vector3d& best = found[s];
     report.turnDeg[s] = best.norm();
     if (best.norm() < 1e-9) continue;
-    // Into the pose: the wrist's world rotation becomes Q times its current one, A R_w -> Q A R_w with A the
-    // parent's accumulated rotation, so the local rotation R_w -> A^-1 Q A R_w.
-    const int parent = generic.jointParents[kWrist[s]];
+    // Into the pose: the joint's world rotation becomes Q times its current one, A R -> Q A R with A the
+    // parent's accumulated rotation, so the local rotation R -> A^-1 Q A R.
+    const int parent = generic.jointParents[first[s]];
     const Eigen::Matrix3d A = world[parent].linear();
-    Eigen::Quaterniond& r = fitted.pose.rotations[kWrist[s]];
+    Eigen::Quaterniond& r = fitted.pose.rotations[first[s]];
     r = Eigen::Quaterniond(A.transpose() * turn(best) * A * r.toRotationMatrix()).normalized();
     changed = true;
   }
   if (changed) {
     STATION_ASSIGN_OR_RETURN(capture, avatar::capturePositions(generic, fitted));
+  }
+  return report;
+}
+
+}  // namespace
+
+Result<HandFitReport> fitHands(const body::GenericBody& generic, const HandView& front, const HandView& left,
+                               const HandView& right, double maxTurnDeg, avatar::FittedBody& fitted,
+                               std::vector<Vec3>& capture) {
+  HandFitReport report;
+  // The whole hand about the wrist. (A size change about the wrist as well was tried: side IoU +0.004, but
+  // the surface 0.15 mm farther from the truth; the photos' hands differ in the fingers' spread and curl,
+  // not in size.)
+  STATION_ASSIGN_OR_RETURN(const TurnResult hands, turnParts(generic, front, left, right, kWrist, kHandLast,
+                                                             maxTurnDeg, fitted, capture));
+  // Then the thumb about its base (the generic thumb points forward, most visitors' lie along the index).
+  STATION_ASSIGN_OR_RETURN(const TurnResult thumbs, turnParts(generic, front, left, right, kThumb, kThumbLast,
+                                                              kMaxThumbTurnDeg, fitted, capture));
+  for (int s = 0; s < 2; ++s) {
+    report.turnDeg[s] = hands.turnDeg[s];
+    report.mismatchBefore[s] = hands.before[s];
+    report.mismatchAfter[s] = thumbs.after[s];
+    report.thumbTurnDeg[s] = thumbs.turnDeg[s];
   }
   return report;
 }

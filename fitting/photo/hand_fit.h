@@ -23,15 +23,18 @@ struct HandView {
 struct HandFitReport {
   double turnDeg[2] = {0, 0};       // angle of the wrist turn found
   long mismatchBefore[2] = {0, 0};  // pixels where avatar and photo silhouettes differ near the hand
-  long mismatchAfter[2] = {0, 0};   // the same after the turn
+  long mismatchAfter[2] = {0, 0};   // the same after the turn (and the thumb's)
+  double thumbTurnDeg[2] = {0, 0};  // angle of the thumb's turn about its base (after the wrist's)
 };
 
 // Turns each hand of `fitted` (whose wrist and finger rotations must be identity, as the rough fit leaves
 // them) about its wrist centre, at most `maxTurnDeg`, to minimise the pixels where the avatar's silhouette
 // (`capture`, the LBS skin of `fitted`) and the photo's differ in a window around the hand, summed over the
-// front view and the hand's own side view (`left` for the left hand, `right` for the right one; the other
-// side view when that one is missing). The turn goes into fitted.pose (the wrist's rotation) and `capture`
-// is recomputed from it. A hand whose views see nothing of it keeps its orientation.
+// front view, the hand's own side view (`left` for the left hand, `right` for the right one; the other
+// side view when that one is missing) and the other side view (where the hand shows behind the body's other
+// side); then turns each thumb about its base (l/r_thumb1, at most 90 degrees) the same way. The turns go
+// into fitted.pose (the wrist's and thumb1's rotations) and `capture` is recomputed from them. A hand whose
+// views see nothing of it keeps its orientation.
 Result<HandFitReport> fitHands(const body::GenericBody& generic, const HandView& front, const HandView& left,
                                const HandView& right, double maxTurnDeg, avatar::FittedBody& fitted,
                                std::vector<Vec3>& capture);

@@ -253,12 +253,15 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
   if (sil.count("right")) right = {&byName["right"]->camera, &sil["right"].mask};
   // The hands turned at the wrists to their silhouettes (the generic hand hangs straight on the forearm).
   if (options.fitHands) {
+    const auto th = Clock::now();
     STATION_ASSIGN_OR_RETURN(const HandFitReport hands,
                              fitHands(generic, {front.camera, front.mask}, {left.camera, left.mask},
                                       {right.camera, right.mask}, options.maxHandTurnDeg, fitted, capture));
-    logger("photo")->debug("hand fit: left {:.1f} deg ({} -> {} px), right {:.1f} deg ({} -> {} px)",
-                           hands.turnDeg[0], hands.mismatchBefore[0], hands.mismatchAfter[0],
-                           hands.turnDeg[1], hands.mismatchBefore[1], hands.mismatchAfter[1]);
+    logger("photo")->debug(
+        "hand fit ({:.1f} ms): left {:.1f} deg, thumb {:.1f} deg ({} -> {} px), right {:.1f} deg, thumb "
+        "{:.1f} deg ({} -> {} px)",
+        msSince(th), hands.turnDeg[0], hands.thumbTurnDeg[0], hands.mismatchBefore[0], hands.mismatchAfter[0],
+        hands.turnDeg[1], hands.thumbTurnDeg[1], hands.mismatchBefore[1], hands.mismatchAfter[1]);
   }
   auto yRange = [](const std::vector<Vec3>& P) {
     double lo = 1e9, hi = -1e9;

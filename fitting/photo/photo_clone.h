@@ -41,11 +41,11 @@ struct PhotoOptions {
   double occlusionFactor = 2.2;  // an edge this much beyond the contour = another body part (legs: >= 2.2)
   int textureSize = 512;         // atlas width and height, texels
   double minViewCosine = 0.15;   // a texel takes colour from a view only above this viewing cosine
-  bool fitFace = true;  // fit the head to the face views (the body views when those are missing); false: the
-                        // head keeps the rough fit's shape
-  bool texture = true;  // build the texture atlas
-  bool fitHands =
-      true;  // turn each hand at the wrist to the silhouettes (false: it hangs straight on the forearm)
+  bool fitFace = true;   // fit the head to the face views (the body views when those are missing); false: the
+                         // head keeps the rough fit's shape
+  bool texture = true;   // build the texture atlas
+  bool fitHands = true;  // turn each hand at the wrist, then its thumb at the base, to the silhouettes
+                         // (false: the hand hangs straight on the forearm)
   double maxHandTurnDeg = 60.0;  // largest wrist turn the hand fit may choose
 };
 

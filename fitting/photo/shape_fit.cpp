@@ -464,10 +464,13 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
           if (pxPerM < 1e-6) continue;
           const Eigen::Vector2d e = (*pw - *pc) / (*pw - *pc).norm();
           double tmax = -1e9, tmin = 1e9;
+          Eigen::Vector2d qPlus = *pc, qMinus = *pc;  // the pixels of the extreme vertices on either side
           for (std::uint32_t vi : contours[k]) {
             auto q = cam.project(P[vi]);
             if (!q) continue;
             const double t = (*q - *pc).dot(e) / pxPerM;
+            if (t > tmax) qPlus = *q;
+            if (t < tmin) qMinus = *q;
             tmax = std::max(tmax, t);
             tmin = std::min(tmin, t);
           }
@@ -485,17 +488,32 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
           // projects (within 1.5 cm across the limb) between 70 % of the contour's extent and 2 cm beyond
           // it, so it overlaps or touches that edge (a part seen apart, behind a gap, does not matter: the
           // march stops in the gap).
-          bool hidePlus = false, hideMinus = false;
           const Eigen::Vector2d across(-e.y(), e.x());
+          auto lineStart = [&](const Eigen::Vector2d& q) {
+            const Eigen::Vector2d s = *pc + (q - *pc).dot(across) * across;
+            const int su = static_cast<int>(std::floor(s.x())), sv = static_cast<int>(std::floor(s.y()));
+            return view->mask->contains(su, sv) && view->mask->at(su, sv) ? s : *pc;
+          };
+          bool hidePlus = false, hideMinus = false;
           for (const Eigen::Vector2d& q : occluderPx) {
             if (std::abs((q - *pc).dot(across)) > 0.015 * pxPerM) continue;
             const double t = (q - *pc).dot(e) / pxPerM;
             hidePlus = hidePlus || (t > 0.7 * tmax && t < tmax + 0.02);
             hideMinus = hideMinus || (t < 0.7 * tmin && t > tmin - 0.02);
           }
-          const double mp = hidePlus ? kNaN : marchToEdge(*view->mask, *pc, e, occ * tmax * pxPerM, pxPerM);
+          // Each side is measured along the line through its extreme vertex (parallel to e): a contour that
+          // is not perpendicular to the view's image plane (the upper torso's and the neck's rings slope
+          // front to back by several cm) reaches its extent there, not at the centre's height. The line
+          // starts across from the centre (inside the silhouette; else the centre's line is used).
+          // A contour that an occluding part may hide keeps the centre's line for both sides (the lines of
+          // occluded, filled waist contours pushed female_slim_tall's belly 3-5 cm out).
+          const bool occluded = hidePlus || hideMinus;
+          const Eigen::Vector2d startPlus = occluded ? *pc : lineStart(qPlus);
+          const Eigen::Vector2d startMinus = occluded ? *pc : lineStart(qMinus);
+          const double mp =
+              hidePlus ? kNaN : marchToEdge(*view->mask, startPlus, e, occ * tmax * pxPerM, pxPerM);
           const double mm =
-              hideMinus ? kNaN : marchToEdge(*view->mask, *pc, -e, occ * -tmin * pxPerM, pxPerM);
+              hideMinus ? kNaN : marchToEdge(*view->mask, startMinus, -e, occ * -tmin * pxPerM, pxPerM);
           double a1 = std::isfinite(mp) ? mp / tmax : kNaN;
           double a2 = std::isfinite(mm) ? mm / -tmin : kNaN;
           const bool shrinkOnly = centre[k].y() > view->shrinkOnlyAbove;

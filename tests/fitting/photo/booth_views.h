@@ -2,6 +2,8 @@
 // The photo views of a simulated booth (photo, empty-booth plate, calibrated camera per photo camera), as
 // photoClone takes them: shared by the photo tests and the photo bench.
 
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "fitting/photo/photo_clone.h"
@@ -20,6 +22,21 @@ inline std::vector<PhotoView> viewsOf(const sim::SimBooth& b) {
     views.push_back(std::move(v));
   }
   return views;
+}
+
+// A photo-only booth around one MakeHuman preset at the photo bench's framing (no range heads but a small
+// probe the sim needs, photos from 5 m for bodies up to 2.2 m).
+inline sim::SimOptions makeHumanPhotoBooth(const std::filesystem::path& makehumanDir,
+                                           const std::string& preset) {
+  sim::SimOptions o;
+  o.body.source = sim::BodySource::kMakeHuman;
+  o.body.makehumanDir = makehumanDir;
+  o.body.makehumanPreset = preset;
+  o.rig.preset = sim::RigPreset::kNone;
+  o.rig.extraHeads.push_back(sim::makeHead("probe", {0, 1, 2.5}, {0, 1, 0}, 64, 48, 58, 0.4, 4.0));
+  o.rig.photoDistanceMetres = 5.0;
+  o.rig.bodyHeightMetres = 2.2;
+  return o;
 }
 
 }  // namespace station::photo::testing

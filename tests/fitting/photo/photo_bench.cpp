@@ -26,6 +26,8 @@
 #include <sstream>
 
 #include "core/fs.h"
+#include "core/log.h"
+#include "core/meshio/mesh_io.h"
 #include "core/raycast/ray_caster.h"
 #include "core/render/render.h"
 #include "fitting/hanim/hanim.h"
@@ -174,6 +176,7 @@ ImageRgb8 sideBySide(const ImageRgb8& a, const ImageRgb8& b) {
 }
 
 int run(int argc, char** argv) {
+  if (std::getenv("STATION_LOG")) (void)setupLogging({});  // $STATION_LOG=debug: the stage's own log
   const auto skel = testing::sharedDataFile("bodies/makehuman/default.mhskel");
   if (!skel) {
     std::printf("photo_bench: shared data bodies/makehuman not found (set STATION_DATA_DIR); skipped\n");
@@ -283,7 +286,8 @@ int run(int argc, char** argv) {
             xorRegions[s.view] = xorByRegion(generic, *mesh, v.camera, s.mask);
           }
           if (std::getenv("STATION_PHOTO_BENCH_DIFF") &&
-              (s.view == "front" || s.view == "left" || s.view == "face_front" || s.view == "face_side")) {
+              (s.view == "front" || s.view == "left" || s.view == "right" || s.view == "face_front" ||
+               s.view == "face_side")) {
             // Red: photo silhouette only, green: avatar only, grey: both.
             ImageRgb8 diff(s.mask.width(), s.mask.height(), 3, 0);
             for (int y = 0; y < diff.height(); ++y)
@@ -425,6 +429,15 @@ int run(int argc, char** argv) {
       j["targets"] = {{"iou", 0.97}, {"joint_mean_mm", 25}, {"surface_mean_mm", 12}, {"time_ms", 300}};
       const std::string stem = "photo_" + bodyName + "_" + pose.name;
       (void)writeFileAtomic(outDir / (stem + ".json"), j.dump(2) + "\n");
+      // STATION_PHOTO_BENCH_MESH=1: the avatar (capture pose) and the true body as PLY, for analysis.
+      if (std::getenv("STATION_PHOTO_BENCH_MESH")) {
+        (void)writePly(outDir / (stem + "_avatar.ply"), *mesh);
+        (void)writePly(outDir / (stem + "_truth.ply"), (*booth)->body().mesh);
+        std::string segments;  // the generic body's segment (joint index) per avatar vertex, one a line
+        for (const auto& cell : generic.grid)
+          segments += std::to_string(cell.segment) + "\n";
+        (void)writeFileAtomic(outDir / "avatar_segments.txt", segments);
+      }
       // Side by side: the front photo (cropped to the body) and the textured avatar preview.
       // Per-corner UVs (the atlas has seams): one vertex per triangle corner, normals from the welded mesh.
       Mesh textured;

@@ -173,15 +173,16 @@ TEST(PhotoClone, MeshSilhouetteCoversPixelsByTheirCentres) {
 }
 
 // Silhouette agreement as the issue measures it: the rendered avatar against the photo silhouettes the stage
-// found. Measured front 0.967, side 0.935 on the built-in visitor (issue target 0.97; the photo bench
-// reports 0.955-0.975 / 0.918-0.934 over the MakeHuman bodies).
+// found. Measured front 0.966, side 0.938 on the built-in visitor (side 0.935 before the contour sides were
+// measured through their extreme vertices and the thumbs turned; issue target 0.97; the photo bench reports
+// 0.959-0.976 / 0.928-0.963 over the MakeHuman bodies).
 TEST(PhotoClone, AvatarSilhouettesAgreeWithThePhotos) {
   const PhotoCloneResult& r = cloned();
   const body::GenericBody& g = body::buildGenericBody();
   auto mesh = avatar::captureMesh(g, r.body);
   ASSERT_TRUE(mesh);
   const auto views = testing::viewsOf(*booth());
-  const std::pair<const char*, double> bounds[] = {{"front", 0.959}, {"left", 0.928}};
+  const std::pair<const char*, double> bounds[] = {{"front", 0.959}, {"left", 0.937}};
   for (const auto& [view, bound] : bounds) {
     const ViewSilhouette* s = nullptr;
     for (const ViewSilhouette& x : r.silhouettes)

@@ -24,14 +24,7 @@ namespace {
 TEST(PhotoJoints, ArmsAndHipsOfAMakeHumanVisitor) {
   STATION_REQUIRE_SHARED(base, "bodies/makehuman/base.obj");
   const body::GenericBody& generic = body::buildGenericBody();
-  sim::SimOptions o;
-  o.body.source = sim::BodySource::kMakeHuman;
-  o.body.makehumanDir = base.parent_path();
-  o.body.makehumanPreset = "male_average";
-  o.rig.preset = sim::RigPreset::kNone;
-  o.rig.extraHeads.push_back(sim::makeHead("probe", {0, 1, 2.5}, {0, 1, 0}, 64, 48, 58, 0.4, 4.0));
-  o.rig.photoDistanceMetres = 5.0;  // the photo bench's framing
-  o.rig.bodyHeightMetres = 2.2;
+  const sim::SimOptions o = testing::makeHumanPhotoBooth(base.parent_path(), "male_average");
   auto booth = sim::SimBooth::create(o);
   ASSERT_TRUE(booth) << booth.error().message();
   PhotoOptions options;
