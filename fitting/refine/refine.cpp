@@ -6,13 +6,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "fitting/hanim/hanim.h"
 #include "fitting/refine/stages.h"
 
 namespace station::refine {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double msSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -244,8 +241,6 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIn
   t0 = std::chrono::steady_clock::now();
   // Posture over the whole chain, then the hand lengths (before the fingers curl onto the scan: a finger
   // too long curls to fit), then the passes over the hands and feet alone.
-  const std::vector<Eigen::Quaterniond> before = fitted.pose.rotations;
-  std::vector<PostureResult::Change> changes;
   auto fitLengths = [&]() -> Status {
     if (!options.fitHandLengths) return Status{};
     const auto l0 = std::chrono::steady_clock::now();
@@ -258,16 +253,12 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIn
   if (options.correctPosture) {
     STATION_ASSIGN_OR_RETURN(const PostureResult posture,
                              correctPosture(generic, index, options, fitted, fitLengths));
-    changes = posture.changes;
+    report.postureMaxChangeDeg = posture.maxChangeDeg;
+    for (const PostureResult::Change& c : posture.changes)
+      report.posture.push_back({c.joint, c.angleDeg, c.correspondences});
     report.iterations += posture.passes;
   } else {
     STATION_TRY(fitLengths());
-  }
-  for (const PostureResult::Change& c : changes) {
-    const int id = *hanim::jointIndex(c.joint);
-    const double deg = before[id].angularDistance(fitted.pose.rotations[id]) * 180.0 / kPi;
-    report.posture.push_back({c.joint, deg, c.correspondences});
-    report.postureMaxChangeDeg = std::max(report.postureMaxChangeDeg, deg);
   }
   report.postureMs = msSince(t0);
   t0 = std::chrono::steady_clock::now();
