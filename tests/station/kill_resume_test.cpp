@@ -101,11 +101,18 @@ TEST(KillResume, KilledRunsResumeToTheSameAvatar) {
 
   std::mt19937 rng(20261213);
   std::uniform_real_distribution<double> when(0.05, 0.95);
+  // The reference's time is only an estimate of a run's (a loaded machine makes the first run slow and the
+  // later ones fast): a run that ends before its kill shortens the estimate, and trials go on until eight
+  // runs were killed mid-way or fourteen were tried.
+  auto estimate = reference;
   int killed = 0, resumedKills = 0, compared = 0;
-  for (int trial = 0; trial < 8; ++trial) {
+  for (int trial = 0; killed < 8 && trial < 14; ++trial) {
     const fs::path sessions = root / ("trial" + std::to_string(trial));
-    const auto delay = std::chrono::milliseconds(static_cast<int>(when(rng) * reference.count()));
-    killed += killAfter({"run", config(), "--sessions", sessions.string(), "--events", "quiet"}, delay);
+    const auto delay = std::chrono::milliseconds(static_cast<int>(when(rng) * estimate.count()));
+    const bool wasKilled =
+        killAfter({"run", config(), "--sessions", sessions.string(), "--events", "quiet"}, delay);
+    killed += wasKilled;
+    if (!wasKilled) estimate = std::chrono::duration_cast<std::chrono::milliseconds>(delay * 0.9);
     auto store = acquisition::SessionStore::open(sessions);
     ASSERT_TRUE(store);
     auto list = store->list();
@@ -116,7 +123,7 @@ TEST(KillResume, KilledRunsResumeToTheSameAvatar) {
     if (trial % 2 == 1) {
       resumedKills +=
           killAfter({"resume", id, "--sessions", sessions.string(), "--events", "quiet"},
-                    std::chrono::milliseconds(static_cast<int>(when(rng) * reference.count() / 2)));
+                    std::chrono::milliseconds(static_cast<int>(when(rng) * estimate.count() / 2)));
     }
     ASSERT_EQ(runStation({"resume", id, "--sessions", sessions.string(), "--events", "quiet"}), 0)
         << "trial " << trial << " after " << delay.count() << " ms";
