@@ -17,6 +17,7 @@ constexpr double kRadiusFactor = 2.5;    // radius of the next pass / 90th perce
 constexpr double kMinRadius = 0.015;     // m
 constexpr double kCoarseRadius = 0.04;   // m: above this radius large sets are sampled sparsely
 constexpr double kNeckMaxStepDeg = 3.0;  // largest neck (vc4) correction per pass (degrees)
+constexpr double kNeckUpperShare = 0.6;  // share of the neck's correction the upper neck (vc2) turns
 
 // One corrected joint, the joints whose skin it is fitted with, and its level in the chain: joints of one
 // level lie in disjoint subtrees, so one capture skin serves the whole level.
@@ -26,6 +27,10 @@ struct PostureJoint {
   int level = 0;
   bool extremity = false;  // hand or foot: its (feature-superior) skin is fitted where the scan is reliable
   double maxStepDeg = 0;   // largest rotation per pass (degrees); 0 = options.postureMaxAngleDeg
+  // The child joint that takes `childShare` of each correction (the rest turns `joint`): a bend spread over
+  // two joints of a chain, as the neck's nod is over its vertebrae.
+  std::string sharedWith{};
+  double childShare = 0;
 };
 
 // Names of `joint` and every joint below it.
@@ -43,7 +48,11 @@ const std::vector<PostureJoint>& postureJoints() {
     // Neck and head as one rigid part about the neck base: the trunk fit above swings the head by the
     // whole spine's lever and the stand-in's head sits off the scan's by centimetres (females) otherwise.
     // Few degrees per pass: the head's shape differs from the stand-in's too, a larger step chases it.
-    l.push_back({"vc4", {"vc4", "vc2", "skullbase"}, 1, false, kNeckMaxStepDeg});
+    // The scan's head leans 8-14 degrees further forward than the photo clone's on every body; turned at the
+    // neck's base alone, the front of the neck base crowded and folded, and untangling those folds pulled
+    // the upper chest 1-2 cm off the scan (female_heavy: neck p95 12.7 mm, bust girth short). The upper
+    // neck (vc2) takes 60 % of the nod.
+    l.push_back({"vc4", {"vc4", "vc2", "skullbase"}, 1, false, kNeckMaxStepDeg, "vc2", kNeckUpperShare});
     for (const std::string side : {"l_", "r_"}) {
       l.push_back({side + "shoulder", {side + "shoulder"}, 1, false});
       l.push_back({side + "hip", {side + "hip"}, 1, false});
@@ -207,19 +216,28 @@ Result<PostureResult> correctPosture(const body::GenericBody& generic, const Sca
           joints[j].maxStepDeg > 0 ? std::min(maxAngle, joints[j].maxStepDeg * kPi / 180.0) : maxAngle;
       const double angle = std::min(w.norm(), stepLimit);
       if (angle < 1e-6) continue;
-      w = w.normalized() * angle;
-      STATION_TRY(
-          rotateJointWorld(fitted, jointIds[j], Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix()));
+      const Vec3 axis = w.normalized();
+      const double share = joints[j].sharedWith.empty() ? 0.0 : joints[j].childShare;
+      STATION_TRY(rotateJointWorld(fitted, jointIds[j],
+                                   Eigen::AngleAxisd((1 - share) * angle, axis).toRotationMatrix()));
+      if (share > 0)
+        STATION_TRY(rotateJointWorld(fitted, *hanim::jointIndex(joints[j].sharedWith),
+                                     Eigen::AngleAxisd(share * angle, axis).toRotationMatrix()));
     }
     ++result.passes;
   }
   if (!afterChainDone && afterChain) STATION_TRY(afterChain());
-  for (std::size_t j = 0; j < jointIds.size(); ++j) {
-    const int id = jointIds[j];
+  auto changeOf = [&](int id) {
     const double deg = start[id].angularDistance(fitted.pose.rotations[id]) * 180.0 / kPi;
-    result.changes[j].angleDeg = deg;
     result.maxChangeDeg = std::max(result.maxChangeDeg, deg);
-  }
+    return deg;
+  };
+  for (std::size_t j = 0; j < jointIds.size(); ++j)
+    result.changes[j].angleDeg = changeOf(jointIds[j]);
+  for (std::size_t j = 0; j < jointIds.size(); ++j)  // the joints that shared a correction, after the list
+    if (!joints[j].sharedWith.empty())
+      result.changes.push_back({joints[j].sharedWith, changeOf(*hanim::jointIndex(joints[j].sharedWith)),
+                                result.changes[j].correspondences});
   return result;
 }
 

@@ -40,17 +40,17 @@ struct PostureResult {
     double angleDeg = 0;              // total rotation change over all passes (degrees)
     std::size_t correspondences = 0;  // pairs used in the last pass
   };
-  std::vector<Change> changes;  // spine, neck, shoulders, elbows, hips, knees, hands and feet
+  std::vector<Change>
+      changes;  // spine, neck (vc4, then vc2 last), shoulders, elbows, hips, knees, hands, feet
   double maxChangeDeg = 0;
   int passes = 0;
 };
-// Rotates vl5 (spine), vc4 (neck + head, a few degrees per pass), l/r_shoulder, l/r_elbow, l/r_hip,
-// l/r_knee, then the hands and feet (wrist, ankle, midtarsal, and thumb1-3 and index/middle/ring/pinky 1-3
-// phalanx by phalanx) about their capture centres so the vertices their bone moves (weight >= 0.7) fit the
-// scan (point-to-plane, damped against twist). The hands and feet get extremityPosturePasses more passes
-// of their own.
-// afterChain (optional) runs between the passes over the whole chain and those over the hands and feet
-// (refineToScan fits the hand lengths there).
+// Rotates vl5 (spine), vc4 (neck + head, a few degrees per pass, 60 % of each turned at vc2), l/r_shoulder,
+// l/r_elbow, l/r_hip, l/r_knee, then the hands and feet (wrist, ankle, midtarsal, and thumb1-3 and
+// index/middle/ring/pinky 1-3 phalanx by phalanx) about their capture centres so the vertices their bone
+// moves (weight >= 0.7) fit the scan (point-to-plane, damped against twist). The hands and feet get
+// extremityPosturePasses more passes of their own. afterChain (optional) runs between the passes over the
+// whole chain and those over the hands and feet (refineToScan fits the hand lengths there).
 Result<PostureResult> correctPosture(const body::GenericBody& generic, const ScanIndex& scan,
                                      const RefineOptions& options, avatar::FittedBody& fitted,
                                      const std::function<Status()>& afterChain = {});

@@ -368,12 +368,56 @@ TEST(Refine, PostureCorrectionBringsTheHeadBack) {
   ASSERT_NEAR(before, tilt, 1e-6);
   auto result = correctPosture(generic(), *scan, RefineOptions{}, fitted);
   ASSERT_TRUE(result) << result.error().toString();
-  const double after = fitted.pose.rotations[vc4].angularDistance(Eigen::Quaterniond::Identity());
-  EXPECT_LT(after, 0.35 * tilt) << "vc4 still " << after * 180 / 3.14159265358979323846 << " degrees off";
+  // The head's orientation in the world (the nod is taken back at vc4 and vc2 together).
+  auto world = avatar::captureJointWorld(fitted);
+  ASSERT_TRUE(world);
+  const Eigen::Quaterniond head((*world)[*hanim::jointIndex("skullbase")].linear());
+  const double after = head.angularDistance(Eigen::Quaterniond::Identity());
+  EXPECT_LT(after, 0.35 * tilt) << "the head still " << after * 180 / 3.14159265358979323846
+                                << " degrees off";
   bool reported = false;
   for (const PostureResult::Change& c : result->changes)
     if (c.joint == "vc4") reported = c.correspondences >= 30;
   EXPECT_TRUE(reported);
+}
+
+TEST(Refine, TheNeckNodIsSharedByTheUpperNeck) {
+  // The scan's head leans forward the way a neck bends, over its vertebrae: 4 degrees at the neck base
+  // (vc4) and 6 at the upper neck (vc2). Posture correction turns both and the neck's skin lands on the
+  // scan; turned at vc4 alone (the old fit) the upper neck stayed straight and its skin 1-2 mm off.
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  avatar::FittedBody leaning = avatar::genericFitted(generic());
+  const int vc4 = *hanim::jointIndex("vc4"), vc2 = *hanim::jointIndex("vc2");
+  ASSERT_TRUE(rotateJointWorld(leaning, vc4, Eigen::AngleAxisd(4 * kDeg, Vec3::UnitX()).toRotationMatrix()));
+  ASSERT_TRUE(rotateJointWorld(leaning, vc2, Eigen::AngleAxisd(6 * kDeg, Vec3::UnitX()).toRotationMatrix()));
+  Mesh scanMesh = genericScan(0.0);
+  auto posed = avatar::capturePositions(generic(), leaning);
+  ASSERT_TRUE(posed);
+  scanMesh.positions = *posed;
+  auto scan = buildScanIndex(scanMesh, {});
+  ASSERT_TRUE(scan) << scan.error().toString();
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  auto result = correctPosture(generic(), *scan, RefineOptions{}, fitted);
+  ASSERT_TRUE(result) << result.error().toString();
+  const double upper = fitted.pose.rotations[vc2].angularDistance(Eigen::Quaterniond::Identity()) / kDeg;
+  EXPECT_GT(upper, 3.0) << "the upper neck turned " << upper << " degrees of the scan's 6";
+  double vc2Reported = -1;
+  for (const PostureResult::Change& c : result->changes)
+    if (c.joint == "vc2") vc2Reported = c.angleDeg;
+  EXPECT_NEAR(vc2Reported, upper, 1e-6) << "the report lists the upper neck's turn";
+  // The neck's skin (the c4 and c2 segments) against the leaning body's.
+  auto pos = avatar::capturePositions(generic(), fitted);
+  ASSERT_TRUE(pos);
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < pos->size(); ++v) {
+    const int segment = generic().grid[v].segment;
+    if (segment != vc4 && segment != vc2) continue;
+    sum += ((*pos)[v] - (*posed)[v]).norm();
+    ++count;
+  }
+  ASSERT_GT(count, 50u);
+  EXPECT_LT(sum / static_cast<double>(count), 0.0008) << "neck skin mean " << sum / count * 1000 << " mm off";
 }
 
 TEST(Refine, PostureCurlsTheFingersAndToesOntoTheScan) {
