@@ -45,18 +45,16 @@ Result<LengthFitResult> fitHandLengths(const body::GenericBody& generic, const S
   LengthFitResult result;
   const std::size_t n = generic.skin.positions.size();
   std::vector<int> partOf(hanim::kJointCount, -1);  // joint -> the kParts entry whose subtree holds it
-  std::vector<std::vector<double>> weight;          // per part: per vertex summed weight on its subtree
+  std::vector<std::vector<float>> weight;           // per part: per vertex summed weight on its subtree
   for (std::size_t p = 0; p < std::size(kParts); ++p) {
     const int root = *hanim::jointIndex(kParts[p]);
+    std::vector<std::uint8_t> subtree(hanim::kJointCount, 0);
     for (int j = 0; j < hanim::kJointCount; ++j)
-      if (hanim::isAncestorOrSelf(root, j)) partOf[j] = static_cast<int>(p);
-    std::vector<double> w(n, 0.0);
-    for (std::size_t v = 0; v < n; ++v)
-      for (int k = 0; k < body::kMaxInfluences; ++k) {
-        const int joint = generic.weights[v].joints[k];  // -1: unused influence
-        if (joint >= 0 && partOf[joint] == static_cast<int>(p)) w[v] += generic.weights[v].weights[k];
+      if (hanim::isAncestorOrSelf(root, j)) {
+        partOf[j] = static_cast<int>(p);
+        subtree[j] = 1;
       }
-    weight.push_back(std::move(w));
+    weight.push_back(weightOnJoints(generic, subtree));
     result.parts.push_back({kParts[p], 1.0, 0, 0.0, 0.0});
   }
   const Mesh& s = *scan.mesh;

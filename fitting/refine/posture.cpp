@@ -82,15 +82,14 @@ const std::vector<PostureJoint>& postureJoints() {
 // `features`).
 std::vector<std::uint32_t> dominated(const body::GenericBody& generic, const std::vector<int>& joints,
                                      float minWeight, bool features) {
+  std::vector<std::uint8_t> flags(hanim::kJointCount, 0);
+  for (int j : joints)
+    flags[j] = 1;
+  const std::vector<float> weight = weightOnJoints(generic, flags);
   std::vector<std::uint32_t> out;
-  for (std::size_t v = 0; v < generic.weights.size(); ++v) {
-    if (!features && body::isFeatureSuperior(generic.regions[v])) continue;
-    float sum = 0;
-    for (int k = 0; k < body::kMaxInfluences; ++k)
-      if (std::find(joints.begin(), joints.end(), generic.weights[v].joints[k]) != joints.end())
-        sum += generic.weights[v].weights[k];
-    if (sum >= minWeight) out.push_back(static_cast<std::uint32_t>(v));
-  }
+  for (std::size_t v = 0; v < weight.size(); ++v)
+    if ((features || !body::isFeatureSuperior(generic.regions[v])) && weight[v] >= minWeight)
+      out.push_back(static_cast<std::uint32_t>(v));
   return out;
 }
 

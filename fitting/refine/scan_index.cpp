@@ -128,6 +128,17 @@ std::vector<std::uint8_t> nearSegmentBoundary(const body::GenericBody& generic, 
   return near;
 }
 
+std::vector<float> weightOnJoints(const body::GenericBody& generic, const std::vector<std::uint8_t>& joints) {
+  std::vector<float> out(generic.weights.size(), 0.0f);
+  for (std::size_t v = 0; v < out.size(); ++v)
+    for (int k = 0; k < body::kMaxInfluences; ++k) {
+      const int joint = generic.weights[v].joints[k];  // -1: an unused influence
+      if (joint >= 0 && static_cast<std::size_t>(joint) < joints.size() && joints[joint])
+        out[v] += generic.weights[v].weights[k];
+    }
+  return out;
+}
+
 std::vector<std::uint32_t> verticesDominatedBy(const body::GenericBody& generic, int joint, float minWeight) {
   std::vector<std::uint32_t> out;
   for (std::size_t v = 0; v < generic.weights.size(); ++v) {

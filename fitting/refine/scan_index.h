@@ -45,6 +45,9 @@ std::vector<std::uint8_t> segmentAdjacency(const body::GenericBody& generic);
 // (or is a cap apex), i.e. near a boundary where a hit on a neighbouring segment is plausible.
 std::vector<std::uint8_t> nearSegmentBoundary(const body::GenericBody& generic, int rings);
 
+// Per vertex, its skin weights summed over the joints `joints` flags (one flag per LOA-2 joint index).
+std::vector<float> weightOnJoints(const body::GenericBody& generic, const std::vector<std::uint8_t>& joints);
+
 // Vertices whose skin weight on `joint` is at least minWeight (the rigid part of the joint's segment).
 std::vector<std::uint32_t> verticesDominatedBy(const body::GenericBody& generic, int joint, float minWeight);
 

@@ -766,6 +766,20 @@ TEST(Refine, ConfigRoundTrip) {
   EXPECT_DOUBLE_EQ(ho->headStayWeight, 0.5);
   EXPECT_EQ(ho->relandPasses, 0);
   EXPECT_DOUBLE_EQ(ho->relandDistance, 0.01);
+  // The hand length and crown keys (session 7).
+  auto lengths = Config::parse(
+      "fitting:\n  refine:\n    fit_hand_lengths: false\n    hand_length_max_change: 0.2\n"
+      "    keep_unscanned_crown: false\n",
+      "test", schema);
+  ASSERT_TRUE(lengths) << lengths.error().toString();
+  auto lo = refineOptionsFromConfig(*lengths);
+  ASSERT_TRUE(lo) << lo.error().toString();
+  EXPECT_FALSE(lo->fitHandLengths);
+  EXPECT_DOUBLE_EQ(lo->handLengthMaxChange, 0.2);
+  EXPECT_FALSE(lo->keepUnscannedCrown);
+  EXPECT_TRUE(RefineOptions{}.fitHandLengths && RefineOptions{}.keepUnscannedCrown);
+  EXPECT_FALSE(Config::parse("fitting:\n  refine:\n    hand_length_max_change: 0.8\n", "test", schema))
+      << "a stretch bound beyond the key's range is refused";
   RefineOptions bad;
   bad.headMinScale = 1.2;
   EXPECT_FALSE(checkRefineOptions(bad));
