@@ -13,6 +13,10 @@ import argparse, json, os, shutil, subprocess, sys, tempfile
 
 PRESETS = ["base", "male_average", "female_average", "male_heavy_short", "female_slim_tall", "female_heavy"]
 MEASURES = ["stature", "neck_girth", "chest_girth", "waist_girth", "hip_girth", "inseam", "shoulder_breadth"]
+# Every measurement the station takes, with the ISO 20685-1 tolerance (mm): heights 4, large girths 9,
+# the rest 5.
+TOLERANCE_MM = {"stature": 4, "inseam": 4, "chest_girth": 9, "waist_girth": 9, "hip_girth": 9, "neck_girth": 5,
+                "shoulder_breadth": 5, "thigh_girth": 5, "calf_girth": 5, "upper_arm_girth": 5, "arm_length": 5}
 
 
 def data_dir(given):
@@ -49,6 +53,9 @@ def run_one(station, config, sessions, sets):
         "joint_offset_mm": truth.get("joints", {}).get("offset_mm"),
         "measurement_error_mm": {k: v["error_mm"] for k, v in truth.get("measurements", {}).items()
                                  if isinstance(v, dict)},
+        "measurement_error_truth_landmarks_mm": {k: v.get("error_truth_landmarks_mm")
+                                                 for k, v in truth.get("measurements", {}).items()
+                                                 if isinstance(v, dict)},
         "provenance": fit.get("provenance"),
         "photo_ms": fit.get("photo", {}).get("ms"),
         "refine_ms": fit.get("refine", {}).get("ms", {}).get("total"),
@@ -134,7 +141,23 @@ def main():
         rf, an = r.get("rest_folds") or {}, r.get("animation") or {}
         print(f"| {preset} | {rf.get('before', '')} → {rf.get('after', '')} | {an.get('motion', '')} | "
               f"{an.get('worst_folded', '')} | {an.get('frames_with_folds', '')} / {an.get('frames_checked', '')} |")
-    print(f"(mm; measurements: avatar − truth mesh measured the same way) wrote {a.out}")
+    names = [k for k in TOLERANCE_MM if any(k in r["measurement_error_mm"] for r in rows.values())]
+    print("\nmeasurements: avatar − truth mesh measured the same way (mm; ISO 20685-1 tolerance in brackets); "
+          "in brackets after each error the avatar's surface measured with the truth's joints\n\n| body | " +
+          " | ".join(f"{k} ({TOLERANCE_MM[k]})" for k in names) + " |\n|" + "---|" * (len(names) + 1))
+    within = {k: 0 for k in names}
+    for preset, r in rows.items():
+        m, lm = r["measurement_error_mm"], r.get("measurement_error_truth_landmarks_mm") or {}
+        cells = []
+        for k in names:
+            if k not in m:
+                cells.append("")
+                continue
+            within[k] += abs(m[k]) <= TOLERANCE_MM[k]
+            cells.append(f"{m[k]:+.1f}" + (f" ({lm[k]:+.1f})" if lm.get(k) is not None else ""))
+        print(f"| {preset} | " + " | ".join(cells) + " |")
+    print("| within | " + " | ".join(f"{within[k]}/{len(rows)}" for k in names) + " |")
+    print(f"(mm) wrote {a.out}")
 
 
 if __name__ == "__main__":

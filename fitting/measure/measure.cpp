@@ -206,45 +206,63 @@ Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& norm
   return detail::hullPerimeter(s, piece);
 }
 
-Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeight, double depth) {
-  // Only triangles that can hold the crotch: near the sagittal line x, above minHeight.
+Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeight, double depth,
+                            double width) {
+  // Only triangles that can hold the crotch: within `width` of the sagittal line x, above minHeight.
   std::vector<const Tri*> near;
   for (const Tri& t : mesh.triangles) {
     const Vec3& a = mesh.positions[t[0]];
     const Vec3& b = mesh.positions[t[1]];
     const Vec3& c = mesh.positions[t[2]];
     if (std::max({a.y(), b.y(), c.y()}) <= minHeight) continue;
-    if (std::min({a.x(), b.x(), c.x()}) > x || std::max({a.x(), b.x(), c.x()}) < x) continue;
+    if (std::min({a.x(), b.x(), c.x()}) > x + width || std::max({a.x(), b.x(), c.x()}) < x - width) continue;
     near.push_back(&t);
   }
-  // Lowest surface point above minHeight on the vertical line through (x, zi); infinity when none.
-  auto lowest = [&](double zi) {
+  // Lowest surface point above minHeight on the vertical line through (xi, zi); infinity when none.
+  auto lowest = [&](double xi, double zi) {
     double best = std::numeric_limits<double>::infinity();
     for (const Tri* t : near) {
       const Vec3& a = mesh.positions[(*t)[0]];
       const Vec3& b = mesh.positions[(*t)[1]];
       const Vec3& c = mesh.positions[(*t)[2]];
-      // Barycentric of (x, zi) in the triangle's xz projection.
+      // Barycentric of (xi, zi) in the triangle's xz projection.
       const double det = (b.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (b.z() - a.z());
       if (std::abs(det) < 1e-16) continue;
-      const double u = ((x - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (zi - a.z())) / det;
-      const double v = ((b.x() - a.x()) * (zi - a.z()) - (x - a.x()) * (b.z() - a.z())) / det;
+      const double u = ((xi - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (zi - a.z())) / det;
+      const double v = ((b.x() - a.x()) * (zi - a.z()) - (xi - a.x()) * (b.z() - a.z())) / det;
       if (u < 0 || v < 0 || u + v > 1) continue;
       const double y = a.y() + u * (b.y() - a.y()) + v * (c.y() - a.y());
       if (y > minHeight) best = std::min(best, y);
     }
     return best;
   };
-  // The crotch is the saddle's low point along the midline: the underside of the trunk rises towards the
-  // pubis in front and the buttocks behind, so the lowest of the lines is the crotch wherever the
-  // landmark (x, z) put the search.
-  double best = std::numeric_limits<double>::infinity();
+  // Along the body the underside rises towards the pubis in front and the buttocks behind, so the lowest
+  // of the lines is the crotch wherever the landmark's z put the search.
   const int steps = static_cast<int>(std::ceil(std::max(0.0, depth) / 0.005));
-  for (int i = -steps; i <= steps; ++i)
-    best = std::min(best, lowest(z + 0.005 * i));
-  if (!std::isfinite(best))
+  auto lowPoint = [&](double xi) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = -steps; i <= steps; ++i)
+      best = std::min(best, lowest(xi, z + 0.005 * i));
+    return best;
+  };
+  const double start = lowPoint(x);
+  if (!std::isfinite(start))
     return Error(ErrorCode::kNotFound,
                  "measure: no surface above the floor between the legs (crotch not found)");
+  // Across the body the crotch is the top of the gap between the thighs: climb to it (the hip joints'
+  // midpoint sits a few millimetres off it, and the gap's sides fall by about a centimetre per centimetre).
+  constexpr double kStep = 0.001, kMaxRise = 0.005;
+  const int reach = static_cast<int>(std::floor(std::max(0.0, width) / kStep + 1e-9));
+  double best = start;
+  for (const int direction : {-1, 1}) {
+    double at = start;
+    for (int k = 1; k <= reach; ++k) {
+      const double next = lowPoint(x + direction * k * kStep);
+      if (!std::isfinite(next) || next <= at || next - at > kMaxRise) break;
+      at = next;
+    }
+    best = std::max(best, at);
+  }
   return best;
 }
 

@@ -34,10 +34,14 @@ using Landmarks = std::map<std::string, Vec3>;
 Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& normal, double maxRadius = 0.3,
                            bool enclosingOnly = false);
 
-// Crotch height (m): the low point of the trunk's underside on the sagittal line x: the lowest surface
-// point above minHeight on vertical lines through (x, z') for z' within `depth` of z (5 mm steps),
-// minimised over z'. Only the search start comes from (x, z); the saddle itself is found on the surface.
-Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeight, double depth = 0.15);
+// Crotch height (m): the saddle point of the trunk's underside between the legs. Along the body (z) the
+// crotch is the low point: the lowest surface point above minHeight on vertical lines through (x', z') for
+// z' within `depth` of z (5 mm steps), minimised over z'. Across it (x) the crotch is the high point (the
+// gap between the thighs narrows to it): from x' = x the search climbs in 1 mm steps, up to `width` either
+// way, while that low point rises (by less than 5 mm a step: a larger jump leaves the gap). Only the search
+// start comes from (x, z); the saddle itself is found on the surface.
+Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeight, double depth = 0.15,
+                            double width = 0.02);
 
 // Largest distance (m) the mesh's lowest point may lie from the floor given to measureMesh: the avatar's
 // soles sink up to ~2 cm below the booth floor; a mesh 20 cm off is not standing on it (another frame).

@@ -266,5 +266,35 @@ TEST(Measure, CrotchIsTheSaddlesLowPoint) {
   EXPECT_FALSE(crotchHeight(m, 0.3, 0.0, 0.3));  // no trunk above that line
 }
 
+// Across the body the crotch is the top of the gap between the thighs, whose sides fall by about a
+// centimetre per centimetre (MakeHuman's: 12.5 mm within 10 mm of the midline): the hip joints' midpoint a
+// few millimetres off that top must not lower the crotch (the line through it measured 2 mm low at 4 mm,
+// and a millimetre of hip shift moved the inseam by 3 mm).
+TEST(Measure, CrotchIsTheTopOfTheGapBetweenTheThighs) {
+  Mesh m;
+  // Underside y = 0.8 + 4 (z - 0.02)^2 - 125 (x - 0.004)^2 over |x| < 0.02, |z| < 0.15.
+  const int n = 80;
+  for (int i = 0; i <= n; ++i)
+    for (int k = 0; k <= n; ++k) {
+      const double x = -0.02 + 0.04 * i / n, z = -0.15 + 0.3 * k / n;
+      m.positions.emplace_back(x, 0.8 + 4 * (z - 0.02) * (z - 0.02) - 125 * (x - 0.004) * (x - 0.004), z);
+    }
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) {
+      const std::uint32_t p = i * (n + 1) + k, q = p + n + 1;
+      m.triangles.emplace_back(p, q, q + 1);
+      m.triangles.emplace_back(p, q + 1, p + 1);
+    }
+  for (double x : {-0.004, 0.0, 0.004, 0.009}) {
+    auto c = crotchHeight(m, x, 0.0, 0.3);
+    ASSERT_TRUE(c) << c.error().toString();
+    EXPECT_NEAR(*c, 0.8, 0.0003) << "search started at x = " << x;
+  }
+  // Only the gap's top near the start counts: a search allowed no width stays on its line.
+  auto line = crotchHeight(m, 0.0, 0.0, 0.3, 0.15, 0.0);
+  ASSERT_TRUE(line);
+  EXPECT_NEAR(*line, 0.8 - 125 * 0.004 * 0.004, 0.0003);
+}
+
 }  // namespace
 }  // namespace station::measure
