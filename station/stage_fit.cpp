@@ -222,7 +222,11 @@ Result<json> runFitStage(const StageContext& context) {
   // The wrist turn serves photo-only sessions: where a scan follows, refinement fits the hands to it from the
   // straight generic hand better than from a turned one (whole chain: avatar -> truth mean +0.2..+1.1 mm on
   // four of six bodies with the turn).
-  if (refining) photoOptions.fitHands = false;
+  // The foot tops fitted in the other side view likewise (whole chain: holes p95 +0.3..+1.6 mm with them).
+  if (refining) {
+    photoOptions.fitHands = false;
+    photoOptions.fitFootTops = false;
+  }
   STATION_ASSIGN_OR_RETURN(const std::optional<photo::Features> edited, operatorFeatures(context));
   context.progress.event(
       {"progress", "fit", "", 0, 4, "photo-cloning from " + std::to_string(views.size()) + " photos"});

@@ -32,9 +32,10 @@ struct HandFitReport {
 // (`capture`, the LBS skin of `fitted`) and the photo's differ in a window around the hand, summed over the
 // front view, the hand's own side view (`left` for the left hand, `right` for the right one; the other
 // side view when that one is missing) and the other side view (where the hand shows behind the body's other
-// side); then turns each thumb about its base (l/r_thumb1, at most 90 degrees) the same way. The turns go
-// into fitted.pose (the wrist's and thumb1's rotations) and `capture` is recomputed from them. A hand whose
-// views see nothing of it keeps its orientation.
+// side); then turns each thumb about its base (l/r_thumb1, at most 90 degrees) the same way, from several
+// starts (no turn and 45 degrees about each world axis either way: the thumb's mismatch has local minima).
+// The turns go into fitted.pose (the wrist's and thumb1's rotations) and `capture` is recomputed from them. A
+// hand whose views see nothing of it keeps its orientation.
 Result<HandFitReport> fitHands(const body::GenericBody& generic, const HandView& front, const HandView& left,
                                const HandView& right, double maxTurnDeg, avatar::FittedBody& fitted,
                                std::vector<Vec3>& capture);

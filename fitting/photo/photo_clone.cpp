@@ -85,6 +85,8 @@ Mesh skinMesh(const body::GenericBody& generic, std::vector<Vec3> positions) {
 const int kTrunk[] = {1, 14, 15, 16, 17, 18, 19, 20, 21};
 // Legs and feet: nothing else sticks out beside them, so a farther edge is still theirs.
 const int kLegs[] = {2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13};
+const int kLeftFoot[] = {4, 5, 6};
+const int kRightFoot[] = {10, 11, 12};
 // Arms are fitted in the front view only: in the side views they lie over the torso.
 const int kArms[] = {25, 26, 49, 50};
 
@@ -101,6 +103,15 @@ std::vector<std::uint8_t> armVertices(const body::GenericBody& generic) {
     arm[v] = j >= 0;
   }
   return arm;
+}
+
+// 1 for the skin vertices of one foot: the segment of the ankle joint `ankle` (4 = l_ankle, 10 = r_ankle,
+// the hindfoot) and the three after it (mid- and forefoot).
+std::vector<std::uint8_t> footVertices(const body::GenericBody& generic, int ankle) {
+  std::vector<std::uint8_t> foot(generic.grid.size(), 0);
+  for (std::size_t v = 0; v < foot.size(); ++v)
+    foot[v] = generic.grid[v].segment >= ankle && generic.grid[v].segment <= ankle + 3;
+  return foot;
 }
 
 }  // namespace
@@ -296,7 +307,23 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
   legOptions.occlusionFactor = std::max(options.occlusionFactor, 2.2);
   FitView frontLegs = front;
   frontLegs.occluders = &arms;  // hands beside the thighs
-  fitContours(generic, kLegs, frontLegs, left, right, legOptions, capture);
+  // In a side view the far foot shows above the near one (the perspective lifts it), so the near foot's
+  // top edge there is the far foot's: each foot's top side is not fitted where the other foot may make it
+  // (it takes the sole side's scale).
+  const std::vector<std::uint8_t> feetL = footVertices(generic, 4), feetR = footVertices(generic, 10);
+  FitView leftLegs = left, rightLegs = right;
+  if (options.fitFootTops) {
+    leftLegs.occluders = &feetR;
+    rightLegs.occluders = &feetL;
+  }
+  fitContours(generic, kLegs, frontLegs, leftLegs, rightLegs, legOptions, capture);
+  // Each foot's top from the other side view, where it is the far foot and its top is the silhouette's.
+  if (options.fitFootTops && left.camera && right.camera) {
+    FitView leftTop = left, rightTop = right;
+    leftTop.upperSideOnly = rightTop.upperSideOnly = true;
+    fitContours(generic, kLeftFoot, rightTop, FitView{}, FitView{}, legOptions, capture);
+    fitContours(generic, kRightFoot, leftTop, FitView{}, FitView{}, legOptions, capture);
+  }
   fitContours(generic, kArms, front, FitView{}, FitView{}, options, capture);
   logger("photo")->debug("fine fit: y range {:.3f} .. {:.3f}", yRange(capture).first, yRange(capture).second);
   result.timings.shape = msSince(t2);

@@ -46,6 +46,9 @@ struct PhotoOptions {
   bool texture = true;   // build the texture atlas
   bool fitHands = true;  // turn each hand at the wrist, then its thumb at the base, to the silhouettes
                          // (false: the hand hangs straight on the forearm)
+  // Fit each foot's top in the other side view (where it is the far foot) and keep the near view's foot tops
+  // from stretching up to the far foot; false: both feet fitted to their own side views only.
+  bool fitFootTops = true;
   double maxHandTurnDeg = 60.0;  // largest wrist turn the hand fit may choose
 };
 

@@ -35,6 +35,10 @@ ConfigSchema photoConfigSchema() {
   s.addBool("fitting.photo.fit_hands", d.fitHands,
             "turn each hand at the wrist to the silhouettes (photo-only sessions: with a scan to refine onto "
             "the hands are fitted to it from the straight hand); false: it hangs straight on the forearm");
+  s.addBool("fitting.photo.fit_foot_tops", d.fitFootTops,
+            "fit each foot's top in the other side view, where it is the far foot (the near view's foot top "
+            "is the far foot's edge; photo-only sessions: with a scan to refine onto the feet are fitted to "
+            "it); false: each foot fitted to its own side view only");
   s.addDouble("fitting.photo.max_hand_turn", d.maxHandTurnDeg, 0, 120, "deg",
               "largest wrist turn the hand fit may choose");
   return s;
@@ -58,6 +62,7 @@ Result<PhotoOptions> photoOptionsFromConfig(const Config& c) {
   o.texture = c.getBool("fitting.photo.texture");
   o.fitHands = c.getBool("fitting.photo.fit_hands");
   o.maxHandTurnDeg = c.getDouble("fitting.photo.max_hand_turn");
+  o.fitFootTops = c.getBool("fitting.photo.fit_foot_tops");
   if (o.warnBrightness < o.minBrightness) {
     return Error(ErrorCode::kInvalidArgument,
                  "fitting.photo.warn_brightness must be >= fitting.photo.min_brightness");

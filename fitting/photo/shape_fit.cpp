@@ -516,6 +516,13 @@ void fitContours(const body::GenericBody& generic, std::span<const int> segments
               hideMinus ? kNaN : marchToEdge(*view->mask, startMinus, -e, occ * -tmin * pxPerM, pxPerM);
           double a1 = std::isfinite(mp) ? mp / tmax : kNaN;
           double a2 = std::isfinite(mm) ? mm / -tmin : kNaN;
+          if (view->upperSideOnly) {
+            if (std::abs(w.y()) < std::sqrt(0.5)) continue;
+            (w.y() > 0 ? a2 : a1) = 1.0;
+            if (!std::isfinite(a1) || !std::isfinite(a2)) continue;
+            a1 = std::min(a1, 1.0);
+            a2 = std::min(a2, 1.0);
+          }
           const bool shrinkOnly = centre[k].y() > view->shrinkOnlyAbove;
           const double top = shrinkOnly ? 1.0 : hi;
           // Shrink-only contours narrow by at most 5 % per pass: deeper cuts folded the top of the torso

@@ -32,6 +32,10 @@ struct FitView {
   // silhouette edge such a part may make (its projection reaches that side's edge at the contour's height)
   // is not fitted to this view; it takes the scale interpolated from the contours above and below.
   const std::vector<std::uint8_t>* occluders = nullptr;
+  // Only the contour side facing up (world +y) is fitted to this view, and it may only narrow, on contours
+  // whose fitting direction is within 45 degrees of the vertical; the other side keeps its shape. E.g. a
+  // foot's top in the other side view, where it is the far foot and shows above the near one.
+  bool upperSideOnly = false;
 };
 
 // The pose of the generic skeleton for a posture (shoulders, elbows, hips), root translation zero.
