@@ -241,16 +241,15 @@ TEST(Measure, TheFloorIsTheScansStandingSurface) {
   EXPECT_NE(wrongFloor.error().message().find("floor"), std::string::npos) << wrongFloor.error().message();
 }
 
-// The crotch is the low point of the saddle between the legs, wherever the hip joints' depth starts the
-// search: a trunk whose underside is a parabola in z (lowest at z = 0.02) over two legs.
-TEST(Measure, CrotchIsTheSaddlesLowPoint) {
+// A trunk's underside y = height(x, z) over |x| < halfWidth, |z| < 0.15: an n x n grid of quads, two
+// triangles each.
+template <class Height>
+Mesh undersideGrid(int n, double halfWidth, Height height) {
   Mesh m;
-  // Underside y = 0.8 + 4 (z - 0.02)^2 over |x| < 0.05, |z| < 0.15: a grid of quads.
-  const int n = 60;
   for (int i = 0; i <= n; ++i)
     for (int k = 0; k <= n; ++k) {
-      const double x = -0.05 + 0.1 * i / n, z = -0.15 + 0.3 * k / n;
-      m.positions.emplace_back(x, 0.8 + 4 * (z - 0.02) * (z - 0.02), z);
+      const double x = -halfWidth + 2 * halfWidth * i / n, z = -0.15 + 0.3 * k / n;
+      m.positions.emplace_back(x, height(x, z), z);
     }
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < n; ++k) {
@@ -258,6 +257,14 @@ TEST(Measure, CrotchIsTheSaddlesLowPoint) {
       m.triangles.emplace_back(p, q, q + 1);
       m.triangles.emplace_back(p, q + 1, p + 1);
     }
+  return m;
+}
+
+// The crotch is the low point of the saddle between the legs, wherever the hip joints' depth starts the
+// search: a trunk whose underside is a parabola in z (lowest at z = 0.02) over two legs.
+TEST(Measure, CrotchIsTheSaddlesLowPoint) {
+  // Underside y = 0.8 + 4 (z - 0.02)^2 over |x| < 0.05, |z| < 0.15.
+  const Mesh m = undersideGrid(60, 0.05, [](double, double z) { return 0.8 + 4 * (z - 0.02) * (z - 0.02); });
   for (double zStart : {-0.06, 0.0, 0.05}) {
     auto c = crotchHeight(m, 0.0, zStart, 0.3);
     ASSERT_TRUE(c) << c.error().toString();
@@ -271,20 +278,10 @@ TEST(Measure, CrotchIsTheSaddlesLowPoint) {
 // few millimetres off that top must not lower the crotch (the line through it measured 2 mm low at 4 mm,
 // and a millimetre of hip shift moved the inseam by 3 mm).
 TEST(Measure, CrotchIsTheTopOfTheGapBetweenTheThighs) {
-  Mesh m;
   // Underside y = 0.8 + 4 (z - 0.02)^2 - 125 (x - 0.004)^2 over |x| < 0.02, |z| < 0.15.
-  const int n = 80;
-  for (int i = 0; i <= n; ++i)
-    for (int k = 0; k <= n; ++k) {
-      const double x = -0.02 + 0.04 * i / n, z = -0.15 + 0.3 * k / n;
-      m.positions.emplace_back(x, 0.8 + 4 * (z - 0.02) * (z - 0.02) - 125 * (x - 0.004) * (x - 0.004), z);
-    }
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < n; ++k) {
-      const std::uint32_t p = i * (n + 1) + k, q = p + n + 1;
-      m.triangles.emplace_back(p, q, q + 1);
-      m.triangles.emplace_back(p, q + 1, p + 1);
-    }
+  const Mesh m = undersideGrid(80, 0.02, [](double x, double z) {
+    return 0.8 + 4 * (z - 0.02) * (z - 0.02) - 125 * (x - 0.004) * (x - 0.004);
+  });
   for (double x : {-0.004, 0.0, 0.004, 0.009}) {
     auto c = crotchHeight(m, x, 0.0, 0.3);
     ASSERT_TRUE(c) << c.error().toString();

@@ -3,9 +3,12 @@
 // photoClone takes them: shared by the photo tests and the photo bench.
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "fitting/avatar/avatar.h"
+#include "fitting/body/generic_body.h"
 #include "fitting/photo/photo_clone.h"
 #include "sim/booth.h"
 
@@ -37,6 +40,47 @@ inline sim::SimOptions makeHumanPhotoBooth(const std::filesystem::path& makehuma
   o.rig.photoDistanceMetres = 5.0;
   o.rig.bodyHeightMetres = 2.2;
   return o;
+}
+
+// One MakeHuman preset photo-cloned in the photo bench's framing: the booth, its views, the clone and its
+// capture mesh; `error` says what failed (empty when all went well).
+struct MakeHumanClone {
+  std::shared_ptr<sim::SimBooth> booth;
+  std::vector<PhotoView> views;
+  PhotoCloneResult clone;
+  Mesh mesh;
+  std::string error;
+};
+
+// The fast tests' options: no texture, the head from the body views; `fitHands` as given.
+inline MakeHumanClone cloneMakeHuman(const std::filesystem::path& makehumanDir, const std::string& preset,
+                                     bool fitHands) {
+  MakeHumanClone out;
+  auto booth = sim::SimBooth::create(makeHumanPhotoBooth(makehumanDir, preset));
+  if (!booth) {
+    out.error = booth.error().message();
+    return out;
+  }
+  out.booth = *booth;
+  out.views = viewsOf(*out.booth);
+  PhotoOptions options;
+  options.texture = false;
+  options.fitFace = false;
+  options.fitHands = fitHands;
+  const body::GenericBody& generic = body::buildGenericBody();
+  auto clone = photoClone(generic, out.views, options);
+  if (!clone) {
+    out.error = clone.error().message();
+    return out;
+  }
+  out.clone = std::move(*clone);
+  auto mesh = avatar::captureMesh(generic, out.clone.body);
+  if (!mesh) {
+    out.error = mesh.error().message();
+    return out;
+  }
+  out.mesh = std::move(*mesh);
+  return out;
 }
 
 }  // namespace station::photo::testing

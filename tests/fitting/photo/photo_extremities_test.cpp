@@ -35,28 +35,18 @@ double boxIoU(const ImageGray8& a, const ImageGray8& b, int x0, int y0, int x1, 
 
 TEST(PhotoExtremities, FeetAndHandsMatchTheSideView) {
   STATION_REQUIRE_SHARED(base, "bodies/makehuman/base.obj");
-  const sim::SimOptions o = testing::makeHumanPhotoBooth(base.parent_path(), "female_slim_tall");
-  auto booth = sim::SimBooth::create(o);
-  ASSERT_TRUE(booth) << booth.error().message();
-  const body::GenericBody& generic = body::buildGenericBody();
-  PhotoOptions options;
-  options.texture = false;
-  options.fitFace = false;
-  const auto views = testing::viewsOf(**booth);
-  auto r = photoClone(generic, views, options);
-  ASSERT_TRUE(r) << r.error().message();
-  auto mesh = avatar::captureMesh(generic, r->body);
-  ASSERT_TRUE(mesh);
+  const testing::MakeHumanClone clone = testing::cloneMakeHuman(base.parent_path(), "female_slim_tall", true);
+  ASSERT_TRUE(clone.error.empty()) << clone.error;
   const PhotoView* left = nullptr;
-  for (const PhotoView& v : views)
+  for (const PhotoView& v : clone.views)
     if (v.name == "body_left") left = &v;
   ASSERT_NE(left, nullptr);
   const ImageGray8* photo = nullptr;
-  for (const ViewSilhouette& s : r->silhouettes)
+  for (const ViewSilhouette& s : clone.clone.silhouettes)
     if (s.view == "left") photo = &s.mask;
   ASSERT_NE(photo, nullptr);
   const CameraModel& cam = left->camera;
-  const ImageGray8 avatarMask = meshSilhouette(*mesh, cam);
+  const ImageGray8 avatarMask = meshSilhouette(clone.mesh, cam);
   // The feet: the image rows below 12 cm above the floor at the body's middle (both feet, the far one
   // higher in the image).
   const auto ankleRow = cam.project(Vec3(0, 0.12, 0));
@@ -64,7 +54,7 @@ TEST(PhotoExtremities, FeetAndHandsMatchTheSideView) {
   const double feet = boxIoU(avatarMask, *photo, 0, static_cast<int>(ankleRow->y()), cam.width, cam.height);
   // The hands: a box 0.2 m either way around each true wrist (both hands overlap in the side view).
   double hands = 1.0;
-  for (const sim::NamedPoint& j : (*booth)->body().joints) {
+  for (const sim::NamedPoint& j : clone.booth->body().joints) {
     if (j.name != "l_wrist" && j.name != "r_wrist") continue;
     const auto c = cam.project(j.position);
     const auto e = cam.project(j.position + Vec3(0, 0, 0.2));

@@ -46,22 +46,12 @@ std::pair<double, double> depthAt(const Mesh& m, double y, double halfWidth, Kee
 
 TEST(PhotoSide, UpperTorsoDepthFollowsTheSideSilhouette) {
   STATION_REQUIRE_SHARED(base, "bodies/makehuman/base.obj");
-  const sim::SimOptions o = testing::makeHumanPhotoBooth(base.parent_path(), "male_heavy_short");
-  auto booth = sim::SimBooth::create(o);
-  ASSERT_TRUE(booth) << booth.error().message();
+  const testing::MakeHumanClone c = testing::cloneMakeHuman(base.parent_path(), "male_heavy_short", false);
+  ASSERT_TRUE(c.error.empty()) << c.error;
   const body::GenericBody& generic = body::buildGenericBody();
-  PhotoOptions options;
-  options.texture = false;
-  options.fitFace = false;
-  options.fitHands = false;
-  const auto views = testing::viewsOf(**booth);
-  auto r = photoClone(generic, views, options);
-  ASSERT_TRUE(r) << r.error().message();
-  auto mesh = avatar::captureMesh(generic, r->body);
-  ASSERT_TRUE(mesh);
-  const Mesh& truth = (*booth)->body().mesh;
+  const Mesh& truth = c.booth->body().mesh;
   double shoulderY = 0;
-  for (const sim::NamedPoint& j : (*booth)->body().joints)
+  for (const sim::NamedPoint& j : c.booth->body().joints)
     if (j.name == "l_shoulder") shoulderY = j.position.y();
   ASSERT_GT(shoulderY, 1.0);
   // The avatar's trunk and neck triangles only (segments up to c2: no arms, shoulders or head).
@@ -72,7 +62,7 @@ TEST(PhotoSide, UpperTorsoDepthFollowsTheSideSilhouette) {
   double sum = 0, worst = 0;
   int n = 0;
   for (double y = shoulderY - 0.20; y <= shoulderY + 0.06; y += 0.01) {
-    const auto [af, ab] = depthAt(*mesh, y, 0.09, trunk);
+    const auto [af, ab] = depthAt(c.mesh, y, 0.09, trunk);
     const auto [tf, tb] = depthAt(truth, y, 0.09, all);
     if (!std::isfinite(af) || !std::isfinite(tf)) continue;
     sum += std::abs(af - tf) + std::abs(ab - tb);
@@ -82,9 +72,9 @@ TEST(PhotoSide, UpperTorsoDepthFollowsTheSideSilhouette) {
   ASSERT_GT(n, 30);
   // And the side view's IoU as the photo bench measures it.
   double iou = 0;
-  for (const ViewSilhouette& s : r->silhouettes)
-    for (const PhotoView& v : views)
-      if (s.view == "left" && v.name == "body_left") iou = maskIoU(meshSilhouette(*mesh, v.camera), s.mask);
+  for (const ViewSilhouette& s : c.clone.silhouettes)
+    for (const PhotoView& v : c.views)
+      if (s.view == "left" && v.name == "body_left") iou = maskIoU(meshSilhouette(c.mesh, v.camera), s.mask);
   std::printf("upper torso depth: mean %.1f mm, worst %.1f mm over %d edges; side IoU %.4f\n",
               1000.0 * sum / n, 1000.0 * worst, n, iou);
   // Measured 1.2 mm mean, 4.6 mm worst, IoU 0.882 (hands not turned); the centre-height edges gave 4.3 mm,
