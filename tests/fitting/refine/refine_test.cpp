@@ -742,22 +742,22 @@ TEST(Refine, RefusesBadInput) {
 
 TEST(Refine, ConfigRoundTrip) {
   const ConfigSchema schema = refineConfigSchema();
-  auto config =
-      Config::parse("fitting:\n  refine:\n    max_distance: 0.03\n    enabled: false\n", "test", schema);
-  ASSERT_TRUE(config) << config.error().toString();
-  auto options = refineOptionsFromConfig(*config);
+  // The options a refine config section gives (parse, then read).
+  auto optionsFrom = [&](const std::string& yaml) -> Result<RefineOptions> {
+    STATION_ASSIGN_OR_RETURN(const Config config, Config::parse(yaml, "test", schema));
+    return refineOptionsFromConfig(config);
+  };
+  auto options = optionsFrom("fitting:\n  refine:\n    max_distance: 0.03\n    enabled: false\n");
   ASSERT_TRUE(options) << options.error().toString();
   EXPECT_DOUBLE_EQ(options->maxDistance, 0.03);
   EXPECT_FALSE(options->enabled);
   EXPECT_EQ(options->projectionRounds, RefineOptions{}.projectionRounds);
   EXPECT_FALSE(Config::parse("fitting:\n  refine:\n    max_distance: -2\n", "test", schema));
   // The head fit and re-landing keys.
-  auto head = Config::parse(
+  auto ho = optionsFrom(
       "fitting:\n  refine:\n    fit_head: true\n    head_iterations: 5\n    head_min_scale: 0.9\n"
-      "    head_max_scale: 1.1\n    head_stay_weight: 0.5\n    reland_passes: 0\n    reland_distance: 0.01\n",
-      "test", schema);
-  ASSERT_TRUE(head) << head.error().toString();
-  auto ho = refineOptionsFromConfig(*head);
+      "    head_max_scale: 1.1\n    head_stay_weight: 0.5\n    reland_passes: 0\n    reland_distance: "
+      "0.01\n");
   ASSERT_TRUE(ho) << ho.error().toString();
   EXPECT_TRUE(ho->fitHead);
   EXPECT_EQ(ho->headIterations, 5);
@@ -767,12 +767,9 @@ TEST(Refine, ConfigRoundTrip) {
   EXPECT_EQ(ho->relandPasses, 0);
   EXPECT_DOUBLE_EQ(ho->relandDistance, 0.01);
   // The hand length and crown keys (session 7).
-  auto lengths = Config::parse(
+  auto lo = optionsFrom(
       "fitting:\n  refine:\n    fit_hand_lengths: false\n    hand_length_max_change: 0.2\n"
-      "    keep_unscanned_crown: false\n",
-      "test", schema);
-  ASSERT_TRUE(lengths) << lengths.error().toString();
-  auto lo = refineOptionsFromConfig(*lengths);
+      "    keep_unscanned_crown: false\n");
   ASSERT_TRUE(lo) << lo.error().toString();
   EXPECT_FALSE(lo->fitHandLengths);
   EXPECT_DOUBLE_EQ(lo->handLengthMaxChange, 0.2);
