@@ -13,7 +13,9 @@
 // extraction alone, the stage's floor) and time_ms (the whole stage) are printed side by side. The JSON also
 // has iou_truth_mesh (the true body's silhouette against the photo's: the ceiling), silhouette_xor_by_region
 // (where avatar and photo silhouettes differ, per body region) and turned_triangles (rest shape against the
-// generic's); $STATION_PHOTO_BENCH_FIT_HANDS=0 runs without the wrist turn.
+// generic's); $STATION_PHOTO_BENCH_FIT_HANDS=0 runs without the wrist turn. After the cases a second table:
+// the joint mean with each joint's offset averaged over the other MakeHuman bodies in the same pose removed
+// (leave-one-out; JSON joint_mean_bias_removed_mm, joint_error_bias_removed_mm), and both per joint.
 // Usage: photo_bench [body,...]   (default: all six presets; "builtin" = the sim's procedural visitor)
 #include <nlohmann/json.hpp>
 
@@ -35,6 +37,7 @@
 #include "sim/booth.h"
 #include "tests/fitting/photo/arm_angles.h"
 #include "tests/fitting/photo/booth_views.h"
+#include "tests/fitting/photo/joint_bias.h"
 #include "tests/support/test_data.h"
 
 namespace station {
@@ -195,6 +198,9 @@ int run(int argc, char** argv) {
   std::filesystem::create_directories(outDir);
   const body::GenericBody& generic = body::buildGenericBody();
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
+  // Per summary entry: its JSON file's stem (empty for errors) and the joints' offsets (fitted - true, m).
+  std::vector<std::string> stems;
+  std::vector<std::map<std::string, Vec3>> offsets;
   std::printf("%-18s %-14s %7s %7s %9s %9s %9s %8s %7s %6s %6s %7s %7s %7s %7s %7s  %s\n", "body", "pose",
               "IoU_f", "IoU_s", "joint_mm", "surf_mm", "surf95_mm", "time_ms", "sil_ms", "abd_e", "flx_e",
               "head_mm", "head95", "neck_mm", "IoU_ff", "IoU_fs", "warnings");
@@ -222,6 +228,8 @@ int run(int argc, char** argv) {
         std::printf("%-18s %-9s booth error: %s\n", bodyName.c_str(), pose.name.c_str(),
                     booth.error().message().c_str());
         summary.push_back(j);
+        stems.emplace_back();
+        offsets.emplace_back();
         continue;
       }
       auto views = photo::testing::viewsOf(**booth);
@@ -249,6 +257,8 @@ int run(int argc, char** argv) {
         std::printf("%-18s %-9s photoClone error: %s\n", bodyName.c_str(), pose.name.c_str(),
                     result.error().message().c_str());
         summary.push_back(j);
+        stems.emplace_back();
+        offsets.emplace_back();
         continue;
       }
       std::sort(times.begin(), times.end());
@@ -309,9 +319,11 @@ int run(int argc, char** argv) {
       int jointCount = 0;
       nlohmann::ordered_json joints = nlohmann::ordered_json::object();
       nlohmann::ordered_json jointOffsets = nlohmann::ordered_json::object();  // fitted - true, mm
+      std::map<std::string, Vec3> offset;
       for (const sim::NamedPoint& t : (*booth)->body().joints) {
         auto it = fitted.find(t.name);
         if (it == fitted.end()) continue;
+        offset[t.name] = it->second - t.position;
         const double e = (it->second - t.position).norm();
         joints[t.name] = std::round(e * 1e4) / 10.0;
         const Vec3 off = 1000.0 * (it->second - t.position);
@@ -428,7 +440,6 @@ int run(int argc, char** argv) {
       j["warnings"] = result->warnings;
       j["targets"] = {{"iou", 0.97}, {"joint_mean_mm", 25}, {"surface_mean_mm", 12}, {"time_ms", 300}};
       const std::string stem = "photo_" + bodyName + "_" + pose.name;
-      (void)writeFileAtomic(outDir / (stem + ".json"), j.dump(2) + "\n");
       // STATION_PHOTO_BENCH_MESH=1: the avatar (capture pose) and the true body as PLY, for analysis.
       if (std::getenv("STATION_PHOTO_BENCH_MESH")) {
         (void)writePly(outDir / (stem + "_avatar.ply"), *mesh);
@@ -502,8 +513,54 @@ int run(int argc, char** argv) {
           headStats.second, neckStats.first, iou["face_front"], iou["face_side"], result->warnings.size());
       std::fflush(stdout);
       summary.push_back(j);
+      stems.push_back(stem);
+      offsets.push_back(std::move(offset));
     }
   }
+  // Joint centres with the skeletons' conventions removed (joint_bias.h): each joint's offset averaged over
+  // the other MakeHuman bodies in the same pose is subtracted. Not for the builtin visitor (its skeleton has
+  // other conventions).
+  std::map<std::string, std::pair<double, int>> perJointRaw, perJointBias;
+  double rawSum = 0, biasSum = 0;
+  int biasCases = 0;
+  std::printf("\n%-18s %-14s %9s %9s   joints: raw and with the leave-one-out per-joint offset removed\n",
+              "body", "pose", "joint_mm", "-bias_mm");
+  for (std::size_t c = 0; c < summary.size(); ++c) {
+    if (stems[c].empty() || summary[c]["body"] == "builtin") continue;
+    std::vector<const std::map<std::string, Vec3>*> others;
+    for (std::size_t o = 0; o < summary.size(); ++o)
+      if (!stems[o].empty() && summary[o]["body"] != "builtin" && summary[o]["body"] != summary[c]["body"] &&
+          summary[o]["pose"] == summary[c]["pose"])
+        others.push_back(&offsets[o]);
+    const photo::testing::BiasRemoved b = photo::testing::biasRemoved(offsets[c], others);
+    if (b.perJoint.empty()) continue;
+    nlohmann::ordered_json byJoint = nlohmann::ordered_json::object();
+    for (const auto& [name, e] : b.perJoint) {
+      byJoint[name] = std::round(e * 1e4) / 10.0;
+      perJointRaw[name].first += offsets[c][name].norm();
+      perJointRaw[name].second += 1;
+      perJointBias[name].first += e;
+      perJointBias[name].second += 1;
+    }
+    summary[c]["joint_mean_bias_removed_mm"] = 1000.0 * b.mean;
+    summary[c]["joint_error_bias_removed_mm"] = byJoint;
+    rawSum += summary[c]["joint_mean_mm"].get<double>();
+    biasSum += 1000.0 * b.mean;
+    ++biasCases;
+    std::printf("%-18s %-14s %9.1f %9.1f\n", summary[c]["body"].get<std::string>().c_str(),
+                summary[c]["pose"].get<std::string>().c_str(), summary[c]["joint_mean_mm"].get<double>(),
+                1000.0 * b.mean);
+  }
+  if (biasCases > 0) {
+    std::printf("%-33s %9.1f %9.1f   (mean over %d cases)\nper joint, mm (raw / -bias):", "mean",
+                rawSum / biasCases, biasSum / biasCases, biasCases);
+    for (const auto& [name, acc] : perJointRaw)
+      std::printf(" %s %.0f/%.0f", name.c_str(), 1000.0 * acc.first / acc.second,
+                  1000.0 * perJointBias[name].first / perJointBias[name].second);
+    std::printf("\n");
+  }
+  for (std::size_t c = 0; c < summary.size(); ++c)
+    if (!stems[c].empty()) (void)writeFileAtomic(outDir / (stems[c] + ".json"), summary[c].dump(2) + "\n");
   (void)writeFileAtomic(outDir / "photo_bench.json", summary.dump(2) + "\n");
   std::printf("wrote %s\n", (outDir / "photo_bench.json").c_str());
   return 0;
