@@ -134,40 +134,67 @@ Result<ImageRgb8> bakeTexture(const body::GenericBody& generic, const Mesh& capt
     }
   }
   if (seen) mean /= static_cast<double>(seen);
-  auto grow = [&](bool onlyInside) {
-    std::vector<std::uint32_t> add;
-    std::vector<Eigen::Vector3f> addColour;
-    for (int y = 0; y < size; ++y) {
-      for (int x = 0; x < size; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * size + x;
-        if (have[i] || (onlyInside && !inside[i])) continue;
-        Eigen::Vector3f s = Eigen::Vector3f::Zero();
-        int n = 0;
+  // One growth step: every texel not yet coloured (only inside the islands when `onlyInside`) that has a
+  // coloured neighbour takes their mean colour, all from the colours before the step. The first step of a
+  // phase looks at every texel; after it only the neighbours of the texels the previous step coloured can
+  // change (any other uncoloured texel had no coloured neighbour then and still has none), so only those are
+  // looked at (the full scan of 262k texels per step was 16-29 ms of the bake).
+  std::vector<std::uint32_t> last;  // texels coloured by the previous step of the phase
+  std::vector<std::uint8_t> queued(texels, 0);
+  auto grow = [&](bool onlyInside, bool first) {
+    std::vector<std::uint32_t> candidates;
+    auto uncoloured = [&](std::size_t i) { return !have[i] && (!onlyInside || inside[i]); };
+    if (first) {
+      for (std::size_t i = 0; i < texels; ++i)
+        if (uncoloured(i)) candidates.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      for (const std::uint32_t i : last) {
+        const int x = static_cast<int>(i % size), y = static_cast<int>(i / size);
         for (int dy = -1; dy <= 1; ++dy) {
           for (int dx = -1; dx <= 1; ++dx) {
             const int xx = x + dx, yy = y + dy;
             if (xx < 0 || yy < 0 || xx >= size || yy >= size) continue;
             const std::size_t j = static_cast<std::size_t>(yy) * size + xx;
-            if (have[j]) {
-              s += colour[j];
-              ++n;
-            }
+            if (!uncoloured(j) || queued[j]) continue;
+            queued[j] = 1;
+            candidates.push_back(static_cast<std::uint32_t>(j));
           }
         }
-        if (n) {
-          add.push_back(static_cast<std::uint32_t>(i));
-          addColour.push_back(s / n);
+      }
+      for (const std::uint32_t j : candidates)
+        queued[j] = 0;
+    }
+    std::vector<std::uint32_t> add;
+    std::vector<Eigen::Vector3f> addColour;
+    for (const std::uint32_t i : candidates) {
+      const int x = static_cast<int>(i % size), y = static_cast<int>(i / size);
+      Eigen::Vector3f s = Eigen::Vector3f::Zero();
+      int n = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= size || yy >= size) continue;
+          const std::size_t j = static_cast<std::size_t>(yy) * size + xx;
+          if (have[j]) {
+            s += colour[j];
+            ++n;
+          }
         }
+      }
+      if (n) {
+        add.push_back(i);
+        addColour.push_back(s / n);
       }
     }
     for (std::size_t k = 0; k < add.size(); ++k) {
       colour[add[k]] = addColour[k];
       have[add[k]] = 1;
     }
-    return add.size();
+    last = std::move(add);
+    return last.size();
   };
   for (int it = 0; it < 48; ++it)
-    if (grow(true) == 0) break;
+    if (grow(true, it == 0) == 0) break;
   for (std::size_t i = 0; i < texels; ++i) {
     if (inside[i] && !have[i]) {
       colour[i] = mean.cast<float>();
@@ -175,7 +202,7 @@ Result<ImageRgb8> bakeTexture(const body::GenericBody& generic, const Mesh& capt
     }
   }
   for (int it = 0; it < 4; ++it)
-    grow(false);
+    grow(false, it == 0);
   ImageRgb8 atlas(size, size, 3, 0);
   for (std::size_t i = 0; i < texels; ++i) {
     const Eigen::Vector3f c = have[i] ? colour[i] : mean.cast<float>();
