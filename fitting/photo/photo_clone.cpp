@@ -7,6 +7,8 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "core/log.h"
 #include "core/parallel.h"
@@ -22,6 +24,9 @@
 
 namespace station::photo {
 namespace {
+
+// An arm the posture finds closer than this to the body (degrees of abduction) gets a warning.
+constexpr double kArmsCloseDeg = 12.0;
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) {
@@ -241,6 +246,15 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
   STATION_ASSIGN_OR_RETURN(PostureEstimate estimate,
                            estimatePosture(generic, frontCam, sideCam, pF, pS, step));
   const Posture& posture = estimate.posture;
+  // Arms held against the body: the front photo shows them over the torso's outline, so their posture and
+  // their shape come from the generic body more than from the photos (the booth asks for 20-45 degrees).
+  for (const auto& [side, deg] :
+       {std::pair{"left", posture.lShoulderAbductionDeg}, std::pair{"right", posture.rShoulderAbductionDeg}})
+    if (deg < kArmsCloseDeg)
+      result.warnings.push_back(
+          "front photo: the " + std::string(side) + " arm hangs " + std::to_string(std::lround(deg)) +
+          " degrees from the body: its posture and shape are guessed; ask the visitor to hold the arms 20-45 "
+          "degrees away from the body and capture again");
   const std::vector<PlaneFeature>& gF = estimate.genericFront;
   const std::vector<PlaneFeature>& gS = estimate.genericSide;
   // 4. Rough fit (per-part scaling from the matched features), then the fine contour fit.

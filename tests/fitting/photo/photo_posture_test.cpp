@@ -94,3 +94,63 @@ INSTANTIATE_TEST_SUITE_P(Postures, PhotoPosture,
 
 }  // namespace
 }  // namespace station::photo
+
+namespace station::photo {
+namespace {
+
+// Front and left photos of the built-in visitor with its arms at `abductionDeg`.
+std::vector<PhotoView> builtinViews(double abductionDeg) {
+  sim::SimOptions o;
+  o.body.source = sim::BodySource::kBuiltin;
+  o.body.builtinArmAbductionDeg = abductionDeg;
+  o.body.builtinGridMetres = 0.02;
+  o.rig.preset = sim::RigPreset::kNone;
+  o.rig.extraHeads.push_back(sim::makeHead("probe", {0, 1, 2}, {0, 1, 0}, 64, 48, 58, 0.4, 3.0));
+  auto booth = sim::SimBooth::create(o);
+  std::vector<PhotoView> views;
+  if (!booth) return views;
+  for (std::size_t i = 0; i < (*booth)->rig().photos.size(); ++i) {
+    const std::string& name = (*booth)->rig().photos[i].name;
+    if (name != "body_front" && name != "body_left") continue;
+    auto photo = (*booth)->photo(i);
+    auto plate = (*booth)->backgroundPlate(i);
+    if (!photo || !plate) return {};
+    PhotoView v;
+    v.name = name;
+    v.camera = (*booth)->rig().photos[i].camera;
+    v.image = **photo;
+    v.plate = *plate;
+    views.push_back(std::move(v));
+  }
+  return views;
+}
+
+std::size_t armWarnings(const std::vector<std::string>& warnings) {
+  std::size_t n = 0;
+  for (const std::string& w : warnings)
+    n += w.find("arm hangs") != std::string::npos ? 1 : 0;
+  return n;
+}
+
+// A visitor with the arms against the body (Jin, imported, stands so): the operator is told, per arm, to
+// have them held away from the body; arms held 30 degrees out get no such warning.
+TEST(PhotoPostureWarnings, ArmsAgainstTheBodyAreReportedPerArm) {
+  const body::GenericBody& generic = body::buildGenericBody();
+  PhotoOptions options;
+  options.texture = false;
+  options.fitFace = false;
+  const std::vector<PhotoView> close = builtinViews(4);
+  ASSERT_EQ(close.size(), 2u);
+  auto r = photoClone(generic, close, options);
+  ASSERT_TRUE(r) << r.error().message();
+  EXPECT_EQ(armWarnings(r->warnings), 2u) << "posture l " << r->features.posture.lShoulderAbductionDeg
+                                          << " r " << r->features.posture.rShoulderAbductionDeg;
+  const std::vector<PhotoView> apart = builtinViews(30);
+  ASSERT_EQ(apart.size(), 2u);
+  auto a = photoClone(generic, apart, options);
+  ASSERT_TRUE(a) << a.error().message();
+  EXPECT_EQ(armWarnings(a->warnings), 0u);
+}
+
+}  // namespace
+}  // namespace station::photo
