@@ -4,6 +4,9 @@
 
 #include <cstdio>
 #include <map>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "fitting/photo/photo_clone.h"
 #include "sim/booth.h"
@@ -25,6 +28,42 @@ double legAngle(const std::map<std::string, Vec3>& joints, int side) {
   return std::atan2(side * d.x(), -d.y()) * 180.0 / M_PI;
 }
 
+// The built-in visitor in posture `c` in a photo-only booth (a small probe head the sim needs).
+Result<std::shared_ptr<sim::SimBooth>> postureBooth(const PostureCase& c) {
+  sim::SimOptions o;
+  o.body.source = sim::BodySource::kBuiltin;
+  o.body.builtinArmAbductionDeg = c.abductionDeg;
+  o.body.builtinGridMetres = 0.02;
+  if (c.elbowDeg != 0)
+    o.body.pose = {sim::singleRotation("l_elbow", c.elbowDeg), sim::singleRotation("r_elbow", c.elbowDeg)};
+  if (c.hipDeg != 0) {
+    o.body.pose.push_back(sim::singleRotation("l_hip", c.hipDeg));
+    o.body.pose.push_back(sim::singleRotation("r_hip", c.hipDeg));
+  }
+  o.rig.preset = sim::RigPreset::kNone;
+  o.rig.extraHeads.push_back(sim::makeHead("probe", {0, 1, 2}, {0, 1, 0}, 64, 48, 58, 0.4, 3.0));
+  return sim::SimBooth::create(o);
+}
+
+// The booth's front and left photos as photoClone takes them; empty when a photo or plate fails.
+std::vector<PhotoView> frontAndLeft(const sim::SimBooth& booth) {
+  std::vector<PhotoView> views;
+  for (std::size_t i = 0; i < booth.rig().photos.size(); ++i) {
+    const std::string& name = booth.rig().photos[i].name;
+    if (name != "body_front" && name != "body_left") continue;
+    auto photo = booth.photo(i);
+    auto plate = booth.backgroundPlate(i);
+    if (!photo || !plate) return {};
+    PhotoView v;
+    v.name = name;
+    v.camera = booth.rig().photos[i].camera;
+    v.image = **photo;
+    v.plate = *plate;
+    views.push_back(std::move(v));
+  }
+  return views;
+}
+
 class PhotoPosture : public ::testing::TestWithParam<PostureCase> {};
 
 TEST_P(PhotoPosture, ArmsElbowsAndLegsFollowTheTrueJoints) {
@@ -33,34 +72,10 @@ TEST_P(PhotoPosture, ArmsElbowsAndLegsFollowTheTrueJoints) {
     const PostureCase& c = GetParam();
     SCOPED_TRACE("abduction " + std::to_string(c.abductionDeg) + ", elbow " + std::to_string(c.elbowDeg) +
                  ", hip " + std::to_string(c.hipDeg));
-    sim::SimOptions o;
-    o.body.source = sim::BodySource::kBuiltin;
-    o.body.builtinArmAbductionDeg = c.abductionDeg;
-    o.body.builtinGridMetres = 0.02;
-    if (c.elbowDeg != 0)
-      o.body.pose = {sim::singleRotation("l_elbow", c.elbowDeg), sim::singleRotation("r_elbow", c.elbowDeg)};
-    if (c.hipDeg != 0) {
-      o.body.pose.push_back(sim::singleRotation("l_hip", c.hipDeg));
-      o.body.pose.push_back(sim::singleRotation("r_hip", c.hipDeg));
-    }
-    o.rig.preset = sim::RigPreset::kNone;
-    o.rig.extraHeads.push_back(sim::makeHead("probe", {0, 1, 2}, {0, 1, 0}, 64, 48, 58, 0.4, 3.0));
-    auto booth = sim::SimBooth::create(o);
+    auto booth = postureBooth(c);
     ASSERT_TRUE(booth) << booth.error().message();
-    std::vector<PhotoView> views;
-    for (std::size_t i = 0; i < (*booth)->rig().photos.size(); ++i) {
-      const std::string& name = (*booth)->rig().photos[i].name;
-      if (name != "body_front" && name != "body_left") continue;
-      PhotoView v;
-      v.name = name;
-      v.camera = (*booth)->rig().photos[i].camera;
-      auto photo = (*booth)->photo(i);
-      auto plate = (*booth)->backgroundPlate(i);
-      ASSERT_TRUE(photo && plate);
-      v.image = **photo;
-      v.plate = *plate;
-      views.push_back(std::move(v));
-    }
+    const std::vector<PhotoView> views = frontAndLeft(**booth);
+    ASSERT_EQ(views.size(), 2u);
     PhotoOptions options;
     options.texture = false;
     options.fitFace = false;
@@ -92,39 +107,6 @@ INSTANTIATE_TEST_SUITE_P(Postures, PhotoPosture,
                          ::testing::Values(PostureCase{20, 0, 0}, PostureCase{30, 15, 6},
                                            PostureCase{45, 30, 0}));
 
-}  // namespace
-}  // namespace station::photo
-
-namespace station::photo {
-namespace {
-
-// Front and left photos of the built-in visitor with its arms at `abductionDeg`.
-std::vector<PhotoView> builtinViews(double abductionDeg) {
-  sim::SimOptions o;
-  o.body.source = sim::BodySource::kBuiltin;
-  o.body.builtinArmAbductionDeg = abductionDeg;
-  o.body.builtinGridMetres = 0.02;
-  o.rig.preset = sim::RigPreset::kNone;
-  o.rig.extraHeads.push_back(sim::makeHead("probe", {0, 1, 2}, {0, 1, 0}, 64, 48, 58, 0.4, 3.0));
-  auto booth = sim::SimBooth::create(o);
-  std::vector<PhotoView> views;
-  if (!booth) return views;
-  for (std::size_t i = 0; i < (*booth)->rig().photos.size(); ++i) {
-    const std::string& name = (*booth)->rig().photos[i].name;
-    if (name != "body_front" && name != "body_left") continue;
-    auto photo = (*booth)->photo(i);
-    auto plate = (*booth)->backgroundPlate(i);
-    if (!photo || !plate) return {};
-    PhotoView v;
-    v.name = name;
-    v.camera = (*booth)->rig().photos[i].camera;
-    v.image = **photo;
-    v.plate = *plate;
-    views.push_back(std::move(v));
-  }
-  return views;
-}
-
 std::size_t armWarnings(const std::vector<std::string>& warnings) {
   std::size_t n = 0;
   for (const std::string& w : warnings)
@@ -139,13 +121,17 @@ TEST(PhotoPostureWarnings, ArmsAgainstTheBodyAreReportedPerArm) {
   PhotoOptions options;
   options.texture = false;
   options.fitFace = false;
-  const std::vector<PhotoView> close = builtinViews(4);
+  auto closeBooth = postureBooth({4, 0, 0});
+  ASSERT_TRUE(closeBooth) << closeBooth.error().message();
+  const std::vector<PhotoView> close = frontAndLeft(**closeBooth);
   ASSERT_EQ(close.size(), 2u);
   auto r = photoClone(generic, close, options);
   ASSERT_TRUE(r) << r.error().message();
   EXPECT_EQ(armWarnings(r->warnings), 2u) << "posture l " << r->features.posture.lShoulderAbductionDeg
                                           << " r " << r->features.posture.rShoulderAbductionDeg;
-  const std::vector<PhotoView> apart = builtinViews(30);
+  auto apartBooth = postureBooth({30, 0, 0});
+  ASSERT_TRUE(apartBooth) << apartBooth.error().message();
+  const std::vector<PhotoView> apart = frontAndLeft(**apartBooth);
   ASSERT_EQ(apart.size(), 2u);
   auto a = photoClone(generic, apart, options);
   ASSERT_TRUE(a) << a.error().message();
