@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "core/log.h"
@@ -95,28 +97,23 @@ const int kRightFoot[] = {10, 11, 12};
 // Arms are fitted in the front view only: in the side views they lie over the torso.
 const int kArms[] = {25, 26, 49, 50};
 
-// 1 for the skin vertices of the arms and hands (shoulder segment down to the fingertips): the parts that
-// lie over the torso in the side views and beside the thighs in the front view.
-std::vector<std::uint8_t> armVertices(const body::GenericBody& generic) {
-  std::vector<std::uint8_t> arm(generic.grid.size(), 0);
-  for (std::size_t v = 0; v < arm.size(); ++v) {
-    const int segment = generic.grid[v].segment;
-    if (segment < 0) continue;
-    int j = segment;  // an arm vertex has the shoulder among its ancestors
-    while (j >= 0 && hanim::joints()[j].name != "l_shoulder" && hanim::joints()[j].name != "r_shoulder")
+// 1 for the skin vertices whose segment has one of `joints` (H-Anim names) among its ancestors or is theirs.
+std::vector<std::uint8_t> verticesUnder(const body::GenericBody& generic,
+                                        std::initializer_list<std::string_view> joints) {
+  std::vector<std::uint8_t> under(generic.grid.size(), 0);
+  for (std::size_t v = 0; v < under.size(); ++v) {
+    int j = generic.grid[v].segment;
+    while (j >= 0 && std::find(joints.begin(), joints.end(), hanim::joints()[j].name) == joints.end())
       j = generic.jointParents[j];
-    arm[v] = j >= 0;
+    under[v] = j >= 0;
   }
-  return arm;
+  return under;
 }
 
-// 1 for the skin vertices of one foot: the segment of the ankle joint `ankle` (4 = l_ankle, 10 = r_ankle,
-// the hindfoot) and the three after it (mid- and forefoot).
-std::vector<std::uint8_t> footVertices(const body::GenericBody& generic, int ankle) {
-  std::vector<std::uint8_t> foot(generic.grid.size(), 0);
-  for (std::size_t v = 0; v < foot.size(); ++v)
-    foot[v] = generic.grid[v].segment >= ankle && generic.grid[v].segment <= ankle + 3;
-  return foot;
+// The arms and hands (shoulder segment down to the fingertips): the parts that lie over the torso in the side
+// views and beside the thighs in the front view.
+std::vector<std::uint8_t> armVertices(const body::GenericBody& generic) {
+  return verticesUnder(generic, {"l_shoulder", "r_shoulder"});
 }
 
 }  // namespace
@@ -324,7 +321,9 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
   // In a side view the far foot shows above the near one (the perspective lifts it), so the near foot's
   // top edge there is the far foot's: each foot's top side is not fitted where the other foot may make it
   // (it takes the sole side's scale).
-  const std::vector<std::uint8_t> feetL = footVertices(generic, 4), feetR = footVertices(generic, 10);
+  // One foot: the ankle's segment (the hindfoot) and the mid- and forefoot under it.
+  const std::vector<std::uint8_t> feetL = verticesUnder(generic, {"l_ankle"}),
+                                  feetR = verticesUnder(generic, {"r_ankle"});
   FitView leftLegs = left, rightLegs = right;
   if (options.fitFootTops) {
     leftLegs.occluders = &feetR;
