@@ -9,7 +9,7 @@ FUZZ_SECONDS ?= 60
 CMAKE_COMMON := -G Ninja
 PACKAGES_FILE := .ci/debian-packages.txt
 
-.PHONY: demo test deps build release fuzz bench bench-session bench-chain format format-check clean
+.PHONY: demo test deps build release fuzz bench bench-session bench-chain bench-repeat format format-check clean
 
 ## demo: build the release binaries and run one whole simulated session (station run on config/demo.yaml).
 demo: release
@@ -58,6 +58,12 @@ bench-session: release
 bench-chain: release
 	tools/bench_chain.py --station $(BUILD)/release/station/station --config config/demo.yaml \
 	    --out $(BUILD)/chain_bench.json
+
+## bench-repeat: the six bodies again, turned by one degree either way and leaning one degree (tools/bench_repeat.py):
+## how far each measurement and figure moves when a visitor stands a little differently, $(BUILD)/repeat_bench.json.
+bench-repeat: release
+	tools/bench_repeat.py --station $(BUILD)/release/station/station --config config/demo.yaml \
+	    --out $(BUILD)/repeat_bench.json
 
 ## format: apply .clang-format to every C++ file; format-check: fail if any file is not formatted.
 format:

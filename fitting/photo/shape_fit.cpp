@@ -6,6 +6,9 @@
 #include <limits>
 #include <utility>
 
+#include "fitting/avatar/avatar.h"
+#include "fitting/hanim/hanim.h"
+
 namespace station::photo {
 namespace {
 
@@ -200,14 +203,30 @@ avatar::FittedBody roughFit(const body::GenericBody& generic, const Posture& pos
     return std::isfinite(r) ? r : 1.0;
   };
   const double sArm[2] = {armScale("l_acromion", "l_wrist"), armScale("r_acromion", "r_wrist")};
-  auto handScale = [&](const char* w, const char* t, double arm) {
+  // The hands: the front view's wrist-to-fingertip distance over the posed generic's, as far as that
+  // distance shows the hand. A visitor's bent elbow points the hand forward, and the front view then sees
+  // it foreshortened: the ratio is only as good as the posture's elbow (a hand 47 degrees out of the front
+  // plane that the posture puts at 60 reads 0.68 / 0.50 = 1.37). Those hands (male_heavy_short's, 1.3-1.5
+  // times the visitor's) were too long for the refinement's hand-length fit (within +-30 %), and with the
+  // visitor turned by a degree its hand posture settled on the wrong hand (hand skin p95 90-116 mm off the
+  // truth). So the ratio counts by how much of the posed generic hand lies in the front plane: fully from
+  // 90 % (25 degrees out of it), not at all below 60 % (53 degrees), where the hand follows its arm's scale
+  // (the refinement measures it on the scan).
+  std::vector<Vec3> posedJoints;
+  if (auto c = avatar::captureJointCentres(fitted)) posedJoints = std::move(*c);
+  auto handScale = [&](const char* w, const char* t, int wristJoint, int tipJoint, double arm) {
     const Eigen::Vector2d *pw = pt(pF, w), *pt2 = pt(pF, t), *gw = pt(gF, w), *gt = pt(gF, t);
-    if (!pw || !pt2 || !gw || !gt) return 1.0;
+    if (!pw || !pt2 || !gw || !gt || posedJoints.empty()) return 1.0;
     const double r = ratio((*pw - *pt2).norm() / arm, (*gw - *gt).norm(), 0.6, 1.4);
-    return std::isfinite(r) ? r : 1.0;
+    if (!std::isfinite(r)) return 1.0;
+    const Vec3 hand = (posedJoints[tipJoint] - posedJoints[wristJoint]).normalized();
+    const double inPlane = std::sqrt(std::max(0.0, 1.0 - hand.z() * hand.z()));
+    const double trust = std::clamp((inPlane - 0.6) / 0.3, 0.0, 1.0);
+    return 1.0 + trust * (r - 1.0);
   };
-  const double sHand[2] = {handScale("l_wrist", "l_fingertip", sArm[0]),
-                           handScale("r_wrist", "r_fingertip", sArm[1])};
+  const double sHand[2] = {
+      handScale("l_wrist", "l_fingertip", kLWrist, *hanim::jointIndex("l_middle3"), sArm[0]),
+      handScale("r_wrist", "r_fingertip", kRWrist, *hanim::jointIndex("r_middle3"), sArm[1])};
   const std::vector<Vec3>& J = generic.jointCentres;
   const Vec3 shoulder[2] = {J[kLShoulder], J[kRShoulder]};
   const Vec3 wrist[2] = {J[kLWrist], J[kRWrist]};

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "fitting/avatar/avatar.h"
+#include "fitting/hanim/hanim.h"
 #include "fitting/photo/photo_clone.h"
 #include "fitting/photo/raster.h"
 #include "sim/booth.h"
@@ -72,6 +73,37 @@ TEST(PhotoExtremities, FeetAndHandsMatchTheSideView) {
   EXPECT_GT(feet, 0.885) << "side view IoU over the feet";
   EXPECT_GT(hands, 0.875) << "side view IoU around the hands";
   EXPECT_GT(side, 0.918) << "side view IoU";
+}
+
+// male_heavy_short holds its forearms 47 degrees forward, and the posture estimate reads them a few degrees
+// more bent. The hands used to be scaled by the front view's wrist-to-fingertip distance (the hand
+// foreshortened) over the posed generic's: they came out 1.3-1.5 times the visitor's, and with the visitor
+// turned by a degree the refinement no longer found them on the scan. They follow the arm now. Measured
+// (mean distance of the hands' skin to the truth, left / right): 15.8 / 9.7 mm before, 5.3 / 6.6 mm now.
+TEST(PhotoExtremities, HandsKeepTheArmsProportion) {
+  STATION_REQUIRE_SHARED(base, "bodies/makehuman/base.obj");
+  const testing::MakeHumanClone clone = testing::cloneMakeHuman(base.parent_path(), "male_heavy_short", true);
+  ASSERT_TRUE(clone.error.empty()) << clone.error;
+  const body::GenericBody& generic = body::buildGenericBody();
+  for (const char* side : {"l_", "r_"}) {
+    const int wrist = *hanim::jointIndex(std::string(side) + "wrist");
+    std::vector<Eigen::Vector3f> hand;
+    for (std::size_t seg = 0; seg < generic.segments.size(); ++seg)
+      if (hanim::isAncestorOrSelf(wrist, static_cast<int>(seg)))
+        for (std::uint32_t v : generic.segments[seg].vertices)
+          hand.push_back(clone.mesh.positions[v].cast<float>());
+    ASSERT_GT(hand.size(), 100u);
+    std::vector<ClosestPoint> closest(hand.size());
+    clone.booth->caster().closestPoints(hand, 1.0f, closest);
+    double sum = 0;
+    for (const ClosestPoint& c : closest) {
+      ASSERT_TRUE(c.found());
+      sum += c.distance;
+    }
+    const double mean = sum / static_cast<double>(hand.size());
+    std::printf("%shand: skin %.1f mm from the truth on average\n", side, 1e3 * mean);
+    EXPECT_LT(mean, 0.009) << side << "hand's skin against the truth";
+  }
 }
 
 }  // namespace
