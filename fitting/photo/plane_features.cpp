@@ -7,6 +7,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "fitting/photo/raster.h"
+
 namespace station::photo {
 namespace {
 
@@ -200,6 +202,85 @@ PlaneMask viewPlaneOfMesh(const Mesh& mesh, const CameraModel& cam, bool side, d
   return meshOnPlane(mesh, cam.centreWorld(), 0, 0.0, -1.2, 1.2, -0.15, 2.3, step);
 }
 
+Eigen::Vector2d gridPhase(int i, int phases) {
+  const int g = phases == 8 ? 3 : (phases == 4 ? 1 : 1);  // generators of the rank-1 lattices
+  return {(i + 0.5) / phases, ((g * i) % phases + 0.5) / phases};
+}
+
+std::vector<PlaneMask> viewPlanesOfMesh(const Mesh& mesh, const CameraModel& cam, bool side, double step,
+                                        int phases) {
+  const int n = std::max(1, phases);
+  const int axis = side ? 2 : 0, k = side ? 0 : 2, hAxis = side ? 2 : 0;
+  const double hMin = side ? -0.8 : -1.2, hMax = side ? 0.8 : 1.2, yMin = -0.15, yMax = 2.3;
+  std::vector<PlaneMask> out;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d p = gridPhase(i, n);
+    out.push_back(emptyPlane(axis, 0.0, hMin - p.x() * step, hMax - p.x() * step, yMin - p.y() * step,
+                             yMax - p.y() * step, step));
+  }
+  const int cols = out[0].cols, rows = out[0].rows;
+  // The fine raster: cell step / n, origin half a coarse cell below (hMin, yMin). Coarse cell c of the phase
+  // with offset (j + 0.5) / n has its centre at fine cell c n + (n - 1 - j).
+  const double fine = step / n, f0h = hMin - 0.5 * step, f0y = yMin - 0.5 * step;
+  const Eigen::Vector3d eye = cam.centreWorld();
+  std::vector<Eigen::Vector2d> pts(mesh.positions.size());
+  std::vector<std::uint8_t> valid(mesh.positions.size(), 0);
+  double lo[2] = {1e18, 1e18}, hi[2] = {-1e18, -1e18};
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const Eigen::Vector3d d = mesh.positions[v] - eye;
+    if (std::abs(d[k]) < 1e-9) continue;
+    const double t = -eye[k] / d[k];
+    if (t <= 0) continue;
+    const Eigen::Vector3d q = eye + t * d;
+    pts[v] = {(q[hAxis] - f0h) / fine, (q.y() - f0y) / fine};
+    valid[v] = 1;
+    for (int a = 0; a < 2; ++a) {
+      lo[a] = std::min(lo[a], pts[v][a]);
+      hi[a] = std::max(hi[a], pts[v][a]);
+    }
+  }
+  // Only the fine cells under the mesh's bounding box are rastered (cells outside it stay empty).
+  const int fw = cols * n + n, fh = rows * n + n;
+  const int c0 = std::clamp(static_cast<int>(std::floor(lo[0])) - 1, 0, fw),
+            r0 = std::clamp(static_cast<int>(std::floor(lo[1])) - 1, 0, fh);
+  const int c1 = std::clamp(static_cast<int>(std::ceil(hi[0])) + 1, c0, fw),
+            r1 = std::clamp(static_cast<int>(std::ceil(hi[1])) + 1, r0, fh);
+  const int w = c1 - c0, h = r1 - r0;
+  if (w <= 0 || h <= 0) return out;
+  for (std::size_t v = 0; v < pts.size(); ++v)
+    pts[v] -= Eigen::Vector2d(c0, r0);
+  // A closed surface's silhouette is covered by its triangles facing the eye alone (every ray into the body
+  // enters through one): the others are not rastered. Which sign faces the eye depends on the plane's
+  // handedness, not on the triangle, so one sign is kept.
+  std::vector<Tri> facing;
+  facing.reserve(mesh.triangles.size() / 2 + 1);
+  for (const Tri& t : mesh.triangles) {
+    if (!valid[t[0]] || !valid[t[1]] || !valid[t[2]]) continue;
+    const Eigen::Vector2d e1 = pts[t[1]] - pts[t[0]], e2 = pts[t[2]] - pts[t[0]];
+    if (e1.x() * e2.y() - e1.y() * e2.x() > 0) facing.push_back(t);
+  }
+  std::vector<std::uint8_t> cells;
+  fillTriangles(pts, valid, facing, w, h, 1, cells);
+  for (int i = 0; i < n; ++i) {
+    PlaneMask& m = out[i];
+    const Eigen::Vector2d p = gridPhase(i, n);
+    const int jh = n - 1 - static_cast<int>(std::lround(p.x() * n - 0.5));
+    const int jy = n - 1 - static_cast<int>(std::lround(p.y() * n - 0.5));
+    // The coarse cells whose centres lie in the rastered box: fine index c n + j - c0 in [0, w).
+    auto first = [n](int from, int j) { return std::max(0, (from - j + n - 1) / n); };
+    auto last = [n](int to, int j) { return to >= j ? (to - j) / n : -1; };
+    const int ra = first(r0, jy), rb = std::min(m.rows - 1, last(r0 + h - 1, jy));
+    const int ca = first(c0, jh), cb = std::min(m.cols - 1, last(c0 + w - 1, jh));
+    for (int r = ra; r <= rb; ++r) {
+      const std::uint8_t* src = cells.data() + static_cast<std::size_t>(r * n + jy - r0) * w + (jh - c0);
+      std::uint8_t* dst = m.cells.data() + static_cast<std::size_t>(r) * m.cols;
+      for (int c = ca; c <= cb; ++c)
+        dst[c] = src[c * n];
+    }
+  }
+  return out;
+}
+
 const PlaneFeature* findFeature(const std::vector<PlaneFeature>& features, const std::string& name) {
   for (const PlaneFeature& f : features)
     if (f.name == name) return &f;
@@ -386,6 +467,19 @@ std::vector<PlaneFeature> detectFrontFeatures(const PlaneMask& m) {
         S.wrist = a.mid;
       }
     }
+    // The same band's samples weighted by exp(-(width - narrowest) / cell), their centroid: the narrowest
+    // single sample jumps between rows (often centimetres apart along the arm) when the outline moves by a
+    // fraction of a cell, its centroid does not (posture estimation measures the arm's length with it).
+    Eigen::Vector2d wristSum = Eigen::Vector2d::Zero();
+    double wristWeight = 0;
+    for (const Sample& a : arm) {
+      const double t = (a.mid - S.acromion).dot(axis) / far;
+      if (t < 0.62 || t > 0.88) continue;
+      const double weight = std::exp(-(a.width * cosTilt - bestW));
+      wristSum += weight * a.mid;
+      wristWeight += weight;
+    }
+    const Eigen::Vector2d wristCentroid = wristWeight > 0 ? Eigen::Vector2d(wristSum / wristWeight) : S.wrist;
     const double tw = (S.wrist - S.acromion).norm();
     const Eigen::Vector2d aw = (S.wrist - S.acromion) / std::max(1e-9, tw);
     // The elbow: the centreline sample at 55% of the way to the wrist (a forward bend does not show as a
@@ -401,11 +495,14 @@ std::vector<PlaneFeature> detectFrontFeatures(const PlaneMask& m) {
     }
     add(p + "elbow", S.elbow.x(), S.elbow.y(), 0.5);
     // Arm axis: a least-squares line h = a + b y through the centreline samples between 15% and 90% of the
-    // way to the wrist, reported at its two ends (independent of where the acromion was put).
+    // way to the wrist (its band's centroid: the samples taken do not jump with the narrowest one), reported
+    // at its two ends (independent of where the acromion was put).
     {
+      const double tc = std::max(1e-9, (wristCentroid - S.acromion).norm());
+      const Eigen::Vector2d ac = (wristCentroid - S.acromion) / tc;
       double sy = 0, sh = 0, syy = 0, syh = 0, n = 0, yTop = -1e18, yBot = 1e18;
       for (const Sample& a : arm) {
-        const double t = (a.mid - S.acromion).dot(aw) / tw;
+        const double t = (a.mid - S.acromion).dot(ac) / tc;
         if (t < 0.15 || t > 0.9) continue;
         sy += a.mid.y();
         sh += a.mid.x();
@@ -423,6 +520,7 @@ std::vector<PlaneFeature> detectFrontFeatures(const PlaneMask& m) {
       }
     }
     add(p + "wrist", S.wrist.x(), S.wrist.y(), 0.7);
+    add(p + "wrist_centroid", wristCentroid.x(), wristCentroid.y(), 0.6);
     add(p + "fingertip", S.fingertip.x(), S.fingertip.y(), 0.8);
   }
   const int armpit = (side[0].armpit + side[1].armpit) / 2;
@@ -499,7 +597,20 @@ std::vector<PlaneFeature> detectFrontFeatures(const PlaneMask& m) {
       }
     }
     if (ankle < 0) continue;
-    add(p + "ankle", legRun(ankle)->mid(), ankle, 0.6);
+    // Reported at the centroid of the rows weighted by exp(-(width - narrowest) / cell), as the wrist: the
+    // narrowest single row jumps along the shin when the outline moves by a fraction of a cell.
+    {
+      double sc = 0, sr = 0, sw = 0;
+      for (int r = rowAtFrac(0.035); r <= rowAtFrac(0.11); ++r) {
+        const Run* l = legRun(r);
+        if (!l) continue;
+        const double weight = std::exp(-static_cast<double>(l->width() - bw));
+        sc += weight * l->mid();
+        sr += weight * r;
+        sw += weight;
+      }
+      add(p + "ankle", sc / sw, sr / sw, 0.6);
+    }
     const int knee = static_cast<int>(ankle + 0.45 * (crotch - ankle));
     if (const Run* l = legRun(knee)) add(p + "knee", l->mid(), knee, 0.5);
     const int thigh = std::max(ankle, crotch - static_cast<int>(0.06 * H));

@@ -46,6 +46,15 @@ PlaneMask meshOnPlane(const Mesh& mesh, const Eigen::Vector3d& eye, int axis, do
 PlaneMask viewPlane(const ImageGray8& mask, const CameraModel& camera, bool side, double step);
 // ... or from a mesh seen by the view's camera (no image rendered).
 PlaneMask viewPlaneOfMesh(const Mesh& mesh, const CameraModel& camera, bool side, double step);
+// The grid phase of mask i of viewPlanesOfMesh: (h, y) offsets in cells, each in (0, 1).
+Eigen::Vector2d gridPhase(int i, int phases);
+// The mesh as viewPlaneOfMesh sees it on `phases` (2, 4 or 8) grids moved by sub-cell offsets: mask i's
+// grid lies gridPhase(i, phases) cells lower in h and y than viewPlane's (same cell, same region size). The
+// phases form a rank-1 lattice, so along each axis they are evenly spaced 1 / phases apart. Cells are set by
+// their centres (the renderers' convention, as resampleMask samples a photo), from one raster of cell
+// step / phases whose cell centres are those of every phase's grids.
+std::vector<PlaneMask> viewPlanesOfMesh(const Mesh& mesh, const CameraModel& camera, bool side, double step,
+                                        int phases);
 
 // A feature on the plane: (h, y) in metres.
 struct PlaneFeature {
@@ -55,11 +64,12 @@ struct PlaneFeature {
 };
 
 // Front/back silhouette features: top_of_head, neck_l/neck_r, l_/r_acromion, l_/r_armpit, l_/r_elbow,
-// l_/r_wrist, l_/r_fingertip, l_/r_arm_axis_top/_bottom (ends of the arm's centreline fit),
-// l_/r_arm_edge_top/_bottom and l_/r_forearm_edge_top/_bottom (line fits of the upper arm's and forearm's
-// outer silhouette edge, found also when the arm touches the torso), waist_l/waist_r,
-// hip_l/hip_r, crotch, l_/r_thigh, l_/r_knee, l_/r_ankle, sole. l_ is the visitor's left (+x). Empty when the
-// mask is empty.
+// l_/r_wrist, l_/r_wrist_centroid (the
+// wrist band's centroid, weighted towards its narrowest samples), l_/r_fingertip, l_/r_arm_axis_top/_bottom
+// (ends of the arm's centreline fit), l_/r_arm_edge_top/_bottom and l_/r_forearm_edge_top/_bottom (line fits
+// of the upper arm's and forearm's outer silhouette edge, found also when the arm touches the torso),
+// waist_l/waist_r, hip_l/hip_r, crotch, l_/r_thigh, l_/r_knee, l_/r_ankle, sole. l_ is the visitor's left
+// (+x). Empty when the mask is empty.
 std::vector<PlaneFeature> detectFrontFeatures(const PlaneMask& mask);
 // Side silhouette features (h = z, front is +z): top_of_head, neck_front/neck_back, chin, nose_tip, chest,
 // back, belly, buttock, heel, toe_tip, hand_front (most forward point at the hands' height). Heights of the
