@@ -81,7 +81,9 @@ TEST(PhotoSide, UpperTorsoDepthFollowsTheSideSilhouette) {
   // 15.4 mm and 0.870.
   EXPECT_LT(sum / n, 0.0028) << "mean depth error of the upper torso's front and back";
   EXPECT_LT(worst, 0.009) << "worst depth error of the upper torso's front and back";
-  EXPECT_GT(iou, 0.876) << "side silhouette IoU";
+  // 0.872: with the generic body nudged by 0.5 mm (photo_posture_stability_test's fields) main fd5107b gave
+  // 0.866-0.868 (0.880 unnudged), the stable posture estimate 0.874-0.876.
+  EXPECT_GT(iou, 0.872) << "side silhouette IoU";
 }
 
 }  // namespace
