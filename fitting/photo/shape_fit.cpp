@@ -202,7 +202,15 @@ avatar::FittedBody roughFit(const body::GenericBody& generic, const Posture& pos
     const double r = ratio((*pa - *pw).norm(), (*ga - *gw).norm(), 0.75, 1.35);
     return std::isfinite(r) ? r : 1.0;
   };
-  const double sArm[2] = {armScale("l_acromion", "l_wrist"), armScale("r_acromion", "r_wrist")};
+  // The arm's scale from the acromion to the wrist band's centroid (the samples within a cell of the
+  // narrowest, weighted): the narrowest single sample jumps between rows centimetres apart (whole-cell
+  // widths, ties), and with it the arm's length (male_heavy_short's arm length moved -36..+38 mm with the
+  // visitor turned by a degree either way).
+  auto wristOf = [&](const char* centroid, const char* sample) {
+    return pt(pF, centroid) && pt(gF, centroid) ? centroid : sample;
+  };
+  const double sArm[2] = {armScale("l_acromion", wristOf("l_wrist_centroid", "l_wrist")),
+                          armScale("r_acromion", wristOf("r_wrist_centroid", "r_wrist"))};
   // The hands: the front view's wrist-to-fingertip distance over the posed generic's, as far as that
   // distance shows the hand. A visitor's bent elbow points the hand forward, and the front view then sees
   // it foreshortened: the ratio is only as good as the posture's elbow (a hand 47 degrees out of the front
