@@ -332,22 +332,21 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
   // shape (after inverse skinning) turned against the photo clone's rest shape, refuses its corners' hits and
   // those of their neighbours; their displacement is diffused from the remaining accepted vertices. Each
   // pass grows the refused set; folds left after the last pass go back to the photo shape around them.
-  // The rest shape is compared with the photo clone's own rest shape, and with the generic body's only where
-  // the photo clone did not already turn the triangle over: such a triangle is not a fold of this projection
-  // (reverting around it would keep it turned), and the scan may well straighten it.
+  // A rest shape turned against the generic body's (but not against the photo clone's) is not counted:
+  // post-processing untangles those on the finished skin (fitting/post, rest folds), locally, while counted
+  // here a triangle just past 90 degrees that twelve untangling steps could not straighten sent its whole
+  // neighbourhood back to the photo shape (MakeHuman base: the front of the neck base 15-18 mm off a scan 2
+  // mm from the truth, neck girth +10 mm; test StationSession.MakeHumanNeckBaseLandsOnTheScan).
   const std::vector<Tri>& tris = generic.skin.triangles;
   STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> photoRest,
                            avatar::restFromCapture(generic, fitted, photo));
-  const std::vector<std::uint8_t> photoTurned = turnedTriangles(tris, generic.skin.positions, photoRest);
   auto foldedTriangles = [&](const std::vector<Vec3>& pos) -> Result<std::vector<std::uint32_t>> {
     STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, pos));
     const std::vector<std::uint8_t> inCapture = turnedTriangles(tris, photo, pos);
     const std::vector<std::uint8_t> fromPhotoRest = turnedTriangles(tris, photoRest, rest);
-    const std::vector<std::uint8_t> fromGeneric = turnedTriangles(tris, generic.skin.positions, rest);
     std::vector<std::uint32_t> out;
     for (std::size_t tri = 0; tri < tris.size(); ++tri)
-      if (inCapture[tri] || fromPhotoRest[tri] || (!photoTurned[tri] && fromGeneric[tri]))
-        out.push_back(static_cast<std::uint32_t>(tri));
+      if (inCapture[tri] || fromPhotoRest[tri]) out.push_back(static_cast<std::uint32_t>(tri));
     return out;
   };
   // Folds are resolved in steps, each re-checking them first. Untangle: a few Jacobi steps smooth the

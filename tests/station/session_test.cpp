@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -246,6 +247,34 @@ TEST(StationSession, DemoVisitorsShouldersLandOnTheScan) {
   EXPECT_GT(report["fit"]["refine"]["relanded"].get<int>(), 300) << report["fit"]["refine"].dump();
   EXPECT_LT(truth["avatar_to_truth_by_part"]["upper_arm"]["p95_mm"].get<double>(), 6.0) << truth.dump();
   EXPECT_LT(truth["truth_to_avatar"]["p95_mm"].get<double>(), 12.5) << truth.dump();
+  fs::remove_all(sessions);
+}
+
+// MakeHuman's base body: the front of its neck base (the jugular notch) lies on a scan 2 mm from the truth,
+// but a projection there turned two triangles' rest shape just past the generic body's (not past the photo
+// clone's). The refinement counted those as folds: twelve untangling steps could not straighten them and the
+// fall-back put the notch back on the photo clone's shape over 2 + 6 rings (15-18 mm off the scan; neck p95
+// 6.8 mm, neck girth +10.1 mm). Post-processing untangles default-pose triangles turned against the generic
+// body on the finished skin anyway (rest folds 0 after), so the refinement no longer counts them: neck p95
+// 1.3 mm, neck girth +1.6 mm.
+TEST(StationSession, MakeHumanNeckBaseLandsOnTheScan) {
+  STATION_REQUIRE_SHARED(base, "bodies/makehuman/base.obj");
+  const fs::path sessions = freshDir("neck_base");
+  CliRun result = run({"run", "--sessions", sessions.string(), "--events", "quiet", "--set",
+                       "sim.body.source=makehuman", "--set", "sim.body.makehuman.preset=base", "--set",
+                       "sim.body.makehuman.dir=" + base.parent_path().string(), "--set",
+                       "export.formats=[x3d]", "--set", "report.render_width=160", "--set",
+                       "report.render_height=240", "--set", "export.check_motion=false"});
+  ASSERT_EQ(result.code, kExitOk) << result.err;
+  const std::string id = sessionId(result.out);
+  ASSERT_FALSE(id.empty()) << result.out;
+  auto text = readFile(sessions / id / "report.json");
+  ASSERT_TRUE(text);
+  const json report = json::parse(*text);
+  const json& truth = report["fit"]["truth"];
+  EXPECT_LT(truth["avatar_to_truth_by_part"]["neck"]["p95_mm"].get<double>(), 3.0) << truth.dump();
+  EXPECT_LT(std::abs(truth["measurements"]["neck_girth"]["error_mm"].get<double>()), 5.0) << truth.dump();
+  EXPECT_EQ(report["fit"]["post"]["rest_folds"]["after"].get<int>(), 0) << report["fit"]["post"].dump();
   fs::remove_all(sessions);
 }
 
