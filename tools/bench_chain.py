@@ -68,16 +68,27 @@ def run_one(station, config, sessions, sets):
     return row
 
 
-def main():
-    ap = argparse.ArgumentParser()
+def common_arguments(ap):
+    """The options every whole-chain benchmark takes (this one and tools/bench_repeat.py)."""
     ap.add_argument("--station", default="build/release/station/station")
     ap.add_argument("--config", default="config/demo.yaml")
     ap.add_argument("--data", default=None)
     ap.add_argument("--presets", default=",".join(PRESETS))
+    ap.add_argument("--set", action="append", default=[], help="extra key=value passed to every station run")
+
+
+def body_sets(makehuman_dir, preset):
+    """The station options that put one MakeHuman preset in the simulated booth."""
+    return ["sim.body.source=makehuman", f"sim.body.makehuman.preset={preset}",
+            f"sim.body.makehuman.dir={makehuman_dir}"]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    common_arguments(ap)
     ap.add_argument("--photo-only", action="store_true")
     ap.add_argument("--motion", default=None,
                     help="BVH the avatars play for the animation check (export.motion; default the built-in walk)")
-    ap.add_argument("--set", action="append", default=[], help="extra key=value passed to every station run")
     ap.add_argument("--out", default="build/chain_bench.json")
     a = ap.parse_args()
     mh = os.path.join(data_dir(a.data), "bodies", "makehuman")
@@ -85,8 +96,7 @@ def main():
     rows = {}
     try:
         for preset in a.presets.split(","):
-            sets = ["sim.body.source=makehuman", f"sim.body.makehuman.preset={preset}",
-                    f"sim.body.makehuman.dir={mh}"]
+            sets = body_sets(mh, preset)
             if a.photo_only:
                 sets.append("fitting.refine.enabled=false")
             if a.motion:

@@ -14,7 +14,7 @@ usage: tools/bench_repeat.py [--station build/release/station/station] [--config
 import argparse, json, os, shutil, sys, tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_chain import PRESETS, TOLERANCE_MM, data_dir, run_one  # noqa: E402
+from bench_chain import TOLERANCE_MM, body_sets, common_arguments, data_dir, run_one  # noqa: E402
 
 # name -> the whole body's rotation (Euler degrees about world X, Y, Z; empty: the reference stance).
 STANCES = [("reference", None), ("turned +1 deg", "[0,1,0]"), ("turned -1 deg", "[0,-1,0]"),
@@ -29,11 +29,7 @@ FIGURES = [("observed p95", lambda r: (r["avatar_to_truth_observed"] or {}).get(
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--station", default="build/release/station/station")
-    ap.add_argument("--config", default="config/demo.yaml")
-    ap.add_argument("--data", default=None)
-    ap.add_argument("--presets", default=",".join(PRESETS))
-    ap.add_argument("--set", action="append", default=[], help="extra key=value passed to every station run")
+    common_arguments(ap)
     ap.add_argument("--out", default="build/repeat_bench.json")
     a = ap.parse_args()
     mh = os.path.join(data_dir(a.data), "bodies", "makehuman")
@@ -44,8 +40,7 @@ def main():
         for stance, rotation in STANCES:
             runs[stance] = {}
             for preset in presets:
-                sets = ["sim.body.source=makehuman", f"sim.body.makehuman.preset={preset}",
-                        f"sim.body.makehuman.dir={mh}"]
+                sets = body_sets(mh, preset)
                 if rotation:
                     sets.append(f"sim.body.pose.humanoid_root={rotation}")
                 sets += a.set

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/fs.h"
 #include "core/meshio/mesh_io.h"
@@ -227,6 +229,36 @@ TEST(StationSession, WholeSessionFilesReportSessionsAndRefit) {
   EXPECT_EQ(run({"sessions", "show", s.id, "--sessions", s.sessions.string()}).code, kExitNotFound);
 }
 
+// One whole session with the session tests' small outputs (x3d only, small renders, no motion check) and
+// `extra` command-line words; its report.json, or `error` saying what failed.
+struct SessionReport {
+  json report;
+  std::string error;
+};
+SessionReport runSmallSession(const fs::path& sessions, const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"run",
+                                   "--sessions",
+                                   sessions.string(),
+                                   "--events",
+                                   "quiet",
+                                   "--set",
+                                   "export.formats=[x3d]",
+                                   "--set",
+                                   "report.render_width=160",
+                                   "--set",
+                                   "report.render_height=240",
+                                   "--set",
+                                   "export.check_motion=false"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  CliRun result = run(args);
+  if (result.code != kExitOk) return {json(), "station run failed: " + result.err};
+  const std::string id = sessionId(result.out);
+  if (id.empty()) return {json(), "no session id in: " + result.out};
+  auto text = readFile(sessions / id / "report.json");
+  if (!text) return {json(), text.error().message()};
+  return {json::parse(*text), ""};
+}
+
 // The embedded demo (`make demo`: eight towers at full resolution, the built-in visitor with hair): its
 // photo clone sits 2-3 cm off the scan over the shoulders, so projection folds skin there and untangling
 // refuses it; re-landing must put it back on the scan even though a fold elsewhere (the nape, under the
@@ -234,15 +266,9 @@ TEST(StationSession, WholeSessionFilesReportSessionsAndRefit) {
 // -> avatar p95 14.4 mm (re-landing refused every move while any fold remained).
 TEST(StationSession, DemoVisitorsShouldersLandOnTheScan) {
   const fs::path sessions = freshDir("demo");
-  CliRun result = run({"run", "--sessions", sessions.string(), "--events", "quiet", "--set",
-                       "export.formats=[x3d]", "--set", "report.render_width=160", "--set",
-                       "report.render_height=240", "--set", "export.check_motion=false"});
-  ASSERT_EQ(result.code, kExitOk) << result.err;
-  const std::string id = sessionId(result.out);
-  ASSERT_FALSE(id.empty()) << result.out;
-  auto text = readFile(sessions / id / "report.json");
-  ASSERT_TRUE(text);
-  const json report = json::parse(*text);
+  const SessionReport session = runSmallSession(sessions, {});
+  ASSERT_TRUE(session.error.empty()) << session.error;
+  const json& report = session.report;
   const json& truth = report["fit"]["truth"];
   EXPECT_GT(report["fit"]["refine"]["relanded"].get<int>(), 300) << report["fit"]["refine"].dump();
   EXPECT_LT(truth["avatar_to_truth_by_part"]["upper_arm"]["p95_mm"].get<double>(), 6.0) << truth.dump();
@@ -260,17 +286,11 @@ TEST(StationSession, DemoVisitorsShouldersLandOnTheScan) {
 TEST(StationSession, MakeHumanNeckBaseLandsOnTheScan) {
   STATION_REQUIRE_SHARED(base, "bodies/makehuman/base.obj");
   const fs::path sessions = freshDir("neck_base");
-  CliRun result = run({"run", "--sessions", sessions.string(), "--events", "quiet", "--set",
-                       "sim.body.source=makehuman", "--set", "sim.body.makehuman.preset=base", "--set",
-                       "sim.body.makehuman.dir=" + base.parent_path().string(), "--set",
-                       "export.formats=[x3d]", "--set", "report.render_width=160", "--set",
-                       "report.render_height=240", "--set", "export.check_motion=false"});
-  ASSERT_EQ(result.code, kExitOk) << result.err;
-  const std::string id = sessionId(result.out);
-  ASSERT_FALSE(id.empty()) << result.out;
-  auto text = readFile(sessions / id / "report.json");
-  ASSERT_TRUE(text);
-  const json report = json::parse(*text);
+  const SessionReport session = runSmallSession(
+      sessions, {"--set", "sim.body.source=makehuman", "--set", "sim.body.makehuman.preset=base", "--set",
+                 "sim.body.makehuman.dir=" + base.parent_path().string()});
+  ASSERT_TRUE(session.error.empty()) << session.error;
+  const json& report = session.report;
   const json& truth = report["fit"]["truth"];
   EXPECT_LT(truth["avatar_to_truth_by_part"]["neck"]["p95_mm"].get<double>(), 3.0) << truth.dump();
   EXPECT_LT(std::abs(truth["measurements"]["neck_girth"]["error_mm"].get<double>()), 5.0) << truth.dump();
