@@ -119,9 +119,13 @@ json drawFeatures(const SessionLayout& layout) {
   return out;
 }
 
+}  // namespace
+
+namespace detail {
+
 // The measurements; with a simulated truth ({key: {truth_m, error_mm}}), the truth's value and the error too;
 // then each measurement not taken ([{key, reason}]) with its reason.
-std::string measurementTable(const json& measurements, const json& truth, const json& missing) {
+std::string measurementTableHtml(const json& measurements, const json& truth, const json& missing) {
   const bool anyMissing = missing.is_array() && !missing.empty();
   if ((!measurements.is_array() || measurements.empty()) && !anyMissing) return "<p>No measurements.</p>";
   const bool withTruth = truth.is_object() && !truth.contains("error") && !truth.empty();
@@ -149,6 +153,10 @@ std::string measurementTable(const json& measurements, const json& truth, const 
            ">not measured: " + html(m.value("reason", "")) + "</td></tr>";
   return t + "</table>";
 }
+
+}  // namespace detail
+
+namespace {
 
 std::string qualityTable(const json& fit, const json& fuse) {
   std::string t = "<table><tr><th>figure</th><th>value</th></tr>";
@@ -322,10 +330,10 @@ Status writeReport(const StageContext& context, const exporter::AvatarExport& av
   if (report.contains("fit") && report["fit"].contains("truth") &&
       report["fit"]["truth"].contains("measurements"))
     truthMeasurements = &report["fit"]["truth"]["measurements"];
-  page +=
-      "<h2>Measurements</h2>" +
-      measurementTable(report["measurements"], truthMeasurements ? *truthMeasurements : json(),
-                       report.contains("fit") ? report["fit"].value("measurements_missing", json()) : json());
+  page += "<h2>Measurements</h2>" +
+          detail::measurementTableHtml(
+              report["measurements"], truthMeasurements ? *truthMeasurements : json(),
+              report.contains("fit") ? report["fit"].value("measurements_missing", json()) : json());
   page += "<h2>Fit quality</h2>" + qualityTable(report["fit"], report["scan"]);
   page += animationSection(report["animation"]);
   page +=

@@ -26,4 +26,12 @@ Result<nlohmann::json> buildReportJson(const StageContext& context, const nlohma
 // Standard base64 of bytes (for data: URLs).
 std::string base64(std::string_view bytes);
 
+namespace detail {
+// report.html's measurement table: every measurement taken (report.json "measurements"), with a simulated
+// truth ({key: {truth_m, error_mm}}) its truth and error too, then every measurement not taken
+// (fit.measurements_missing, [{key, reason}]) as a "not measured: reason" row.
+std::string measurementTableHtml(const nlohmann::json& measurements, const nlohmann::json& truth,
+                                 const nlohmann::json& missing);
+}  // namespace detail
+
 }  // namespace station

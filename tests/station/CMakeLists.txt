@@ -25,6 +25,11 @@ _station_viewer_test(station_report_chromium station_report TRUE
   --skip-if-missing ${PROJECT_SOURCE_DIR}/tests/viewers/node_modules/puppeteer-core --
   node ${PROJECT_SOURCE_DIR}/tests/viewers/report_check.mjs ${_report_sessions} --shot ${CMAKE_CURRENT_BINARY_DIR}/report_page.png)
 
+# report.html's parts that an operator reads (the measurement table).
+station_test(NAME station_report_test LABEL station
+  SOURCES report_test.cpp
+  DEPS station::cli nlohmann_json::nlohmann_json)
+
 # Scoring statistics against the truth.
 station_test(NAME station_scoring_test LABEL station
   SOURCES scoring_test.cpp
