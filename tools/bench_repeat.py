@@ -19,7 +19,7 @@ from bench_chain import TOLERANCE_MM, body_sets, common_arguments, data_dir, run
 # name -> the whole body's rotation (Euler degrees about world X, Y, Z; empty: the reference stance).
 STANCES = [("reference", None), ("turned +1 deg", "[0,1,0]"), ("turned -1 deg", "[0,-1,0]"),
            ("leaning 1 deg", "[1,0,0]")]
-# Surface figures per run: key in the row -> (label, how to read it).
+# Surface and joint figures per run: (label, how to read it from a bench_chain row).
 FIGURES = [("observed p95", lambda r: (r["avatar_to_truth_observed"] or {}).get("p95_mm")),
            ("holes p95", lambda r: (r["avatar_to_truth_holes"] or {}).get("p95_mm")),
            ("t→a p95 (area)", lambda r: r["truth_to_avatar_area_p95_mm"]),
@@ -76,7 +76,7 @@ def main():
         cells = []
         for _, read in FIGURES:
             values = [read(runs[s][p]) for s in runs if read(runs[s][p]) is not None]
-            ref = read(runs["reference"][p])
+            ref = read(runs[STANCES[0][0]][p])
             cells.append(f"{ref:.1f} / {max(values):.1f}" if ref is not None and values else "")
         print(f"| {p} | " + " | ".join(cells) + " |")
     print(f"(mm) wrote {a.out}")

@@ -36,6 +36,16 @@ std::vector<PlaneFeature> meanFeatures(const std::vector<std::vector<PlaneFeatur
   return out;
 }
 
+// The generic body's skin posed with `posture` (positions and triangles only: what the rasters need).
+Result<Mesh> posedGeneric(const body::GenericBody& generic, const Posture& posture) {
+  avatar::FittedBody posed = avatar::genericFitted(generic);
+  posed.pose = poseFromPosture(posture);
+  Mesh mesh;
+  STATION_ASSIGN_OR_RETURN(mesh.positions, avatar::capturePositions(generic, posed));
+  mesh.triangles = generic.skin.triangles;
+  return mesh;
+}
+
 // Features of the generic body posed with `posture`, in the front and side views: the mean over `phases`
 // rasters of the posed mesh, their grids moved by sub-cell offsets (viewPlanesOfMesh). One raster's features
 // move by whole cells (extreme cells, single rows), so an estimate corrected from them is a staircase of its
@@ -44,11 +54,7 @@ std::vector<PlaneFeature> meanFeatures(const std::vector<std::vector<PlaneFeatur
 Status detectPosed(const body::GenericBody& generic, const Posture& posture, const CameraModel& frontCam,
                    const CameraModel& sideCam, double step, int phases, std::vector<PlaneFeature>& front,
                    std::vector<PlaneFeature>& side) {
-  avatar::FittedBody posed = avatar::genericFitted(generic);
-  posed.pose = poseFromPosture(posture);
-  Mesh mesh;
-  STATION_ASSIGN_OR_RETURN(mesh.positions, avatar::capturePositions(generic, posed));
-  mesh.triangles = generic.skin.triangles;
+  STATION_ASSIGN_OR_RETURN(const Mesh mesh, posedGeneric(generic, posture));
   const std::vector<PlaneMask> frontPlanes = viewPlanesOfMesh(mesh, frontCam, false, step, phases);
   const std::vector<PlaneMask> sidePlanes = viewPlanesOfMesh(mesh, sideCam, true, step, phases);
   std::vector<std::vector<PlaneFeature>> fronts(phases), sides(phases);
@@ -220,11 +226,7 @@ Result<PostureEstimate> estimatePosture(const body::GenericBody& generic, const 
   // the outline touches): the rough fit's scales were tuned to that fill, and the phases' (cell centres)
   // made the photo-only chain's neck girth 13-21 mm too large on four of six bodies.
   {
-    avatar::FittedBody posed = avatar::genericFitted(generic);
-    posed.pose = poseFromPosture(q);
-    Mesh mesh;
-    STATION_ASSIGN_OR_RETURN(mesh.positions, avatar::capturePositions(generic, posed));
-    mesh.triangles = generic.skin.triangles;
+    STATION_ASSIGN_OR_RETURN(const Mesh mesh, posedGeneric(generic, q));
     out.genericFront = detectFrontFeatures(viewPlaneOfMesh(mesh, frontCam, false, step));
     out.genericSide = detectSideFeatures(viewPlaneOfMesh(mesh, sideCam, true, step), out.genericFront);
   }
