@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fitting/hanim/hanim.h"
+#include "fitting/measure/arm.h"
 #include "fitting/measure/section.h"
 
 namespace station::measure {
@@ -79,25 +80,6 @@ TorsoLevel torsoLevel(const Mesh& mesh, double x, double y, double z) {
 // below the acromion (0.82 of stature in adult proportions), where the deltoids stand out farthest.
 constexpr double kShoulderBreadthLevel = 0.77;
 
-// The mesh with only the triangles whose vertices pass `keep` and only the vertices they use: a plane
-// section searched many times over one region cuts only that region.
-template <typename Keep>
-Mesh trianglesWhere(const Mesh& mesh, Keep keep) {
-  Mesh out;
-  std::vector<std::uint32_t> index(mesh.positions.size(), std::numeric_limits<std::uint32_t>::max());
-  auto use = [&](std::uint32_t v) {
-    if (index[v] == std::numeric_limits<std::uint32_t>::max()) {
-      index[v] = static_cast<std::uint32_t>(out.positions.size());
-      out.positions.push_back(mesh.positions[v]);
-    }
-    return index[v];
-  };
-  for (const Tri& t : mesh.triangles)
-    if (keep(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]))
-      out.triangles.emplace_back(use(t[0]), use(t[1]), use(t[2]));
-  return out;
-}
-
 // Neck girth: the smallest tape loop around the neck: planes through the skull base - shoulder axis at 1 %
 // steps from 10 % to 85 % of the way down, each tilted about the x axis from 10 degrees back to 40 degrees
 // front-down (5 degree steps) so the loop can pass under the chin. The minimum over levels and tilts is a
@@ -108,7 +90,7 @@ Result<double> smallestNeckGirth(const Mesh& mesh, const Vec3& skull, const Vec3
   const Vec3 axis = (skull - midShoulder).normalized();
   if (!axis.allFinite())
     return Error(ErrorCode::kInvalidArgument, "measure: neck girth: the skull base is on the shoulders");
-  const Mesh neck = trianglesWhere(mesh, [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Mesh neck = detail::trianglesWhere(mesh, [&](const Vec3& a, const Vec3& b, const Vec3& c) {
     return (a - centre).norm() < 0.25 && (b - centre).norm() < 0.25 && (c - centre).norm() < 0.25;
   });
   if (neck.triangles.empty())
@@ -154,7 +136,7 @@ Result<double> bustGirth(const Mesh& mesh, const Vec3& shL, const Vec3& shR, con
   const Vec3 midSh = 0.5 * (shL + shR);
   const double torso = midSh.y() - midHip.y();
   const double y0 = midSh.y() - 0.45 * torso, y1 = midSh.y() - 0.10 * torso;
-  const Mesh chest = trianglesWhere(mesh, [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Mesh chest = detail::trianglesWhere(mesh, [&](const Vec3& a, const Vec3& b, const Vec3& c) {
     return std::max({a.y(), b.y(), c.y()}) >= y0 && std::min({a.y(), b.y(), c.y()}) <= y1;
   });
   const double xOut = std::max(shL.x(), shR.x()), xIn = std::min(shL.x(), shR.x());
@@ -360,18 +342,28 @@ Result<std::vector<Measurement>> measureMesh(const Mesh& mesh, const Landmarks& 
     }
     return 0.5 * sum;
   }()));
-  STATION_TRY(take("upper_arm_girth", "upper arm girth", [&]() -> Result<double> {
+  // The arms' landmarks from the surface (the joints only aim the search): arm length and the upper-arm
+  // girth between them.
+  const double lateral = shL.x() >= shR.x() ? 1.0 : -1.0;
+  const Result<detail::ArmLandmarks> armL = detail::armLandmarks(mesh, shL, elL, wrL, lateral, "left");
+  const Result<detail::ArmLandmarks> armR = detail::armLandmarks(mesh, shR, elR, wrR, -lateral, "right");
+  auto bothArms = [&](const char* what, auto perArm) -> Result<double> {
     double sum = 0;
-    for (const auto& [sh, el] : {std::pair{shL, elL}, std::pair{shR, elR}}) {
-      STATION_ASSIGN_OR_RETURN(const double g,
-                               girthOrError(mesh, 0.5 * (sh + el), el - sh, "upper arm girth"));
-      sum += g;
+    for (const Result<detail::ArmLandmarks>* arm : {&armL, &armR}) {
+      if (!*arm)
+        return Error(arm->error().code(), std::string("measure: ") + what + ": " + arm->error().message());
+      STATION_ASSIGN_OR_RETURN(const double value, perArm(**arm));
+      sum += value;
     }
     return 0.5 * sum;
-  }()));
-  STATION_TRY(
-      take("arm_length", "arm length",
-           0.5 * ((shL - elL).norm() + (elL - wrL).norm() + (shR - elR).norm() + (elR - wrR).norm())));
+  };
+  STATION_TRY(take("upper_arm_girth", "upper arm girth",
+                   bothArms("upper arm girth", [&](const detail::ArmLandmarks& a) {
+                     return girthOrError(mesh, 0.5 * (a.shoulder + a.elbow), a.upperAxis, "upper arm girth");
+                   })));
+  STATION_TRY(take("arm_length", "arm length", bothArms("arm length", [&](const detail::ArmLandmarks& a) {
+                     return Result<double>((a.shoulder - a.elbow).norm() + (a.elbow - a.wrist).norm());
+                   })));
   STATION_TRY(take("shoulder_breadth", "shoulder breadth (bideltoid)", [&]() -> Result<double> {
     // Across the deltoids at a level set by the stature (the surface), not by the shoulder joints: our
     // shoulder centres sit 1-3 cm lower than MakeHuman's and, the arms sloping out below the shoulders,

@@ -166,4 +166,26 @@ double hullPerimeter(const Section& s, int piece) {
   return perimeter;
 }
 
+Vec3 hullCentroid(const Section& s, int piece) {
+  const std::vector<Eigen::Vector2d> h = hull(piecePoints(s, piece));
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  double area = 0;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const Eigen::Vector2d& p = h[i];
+    const Eigen::Vector2d& q = h[(i + 1) % h.size()];
+    const double w = p.x() * q.y() - q.x() * p.y();
+    area += w;
+    c += w * (p + q);
+  }
+  if (std::abs(area) < 1e-12) {  // degenerate hull: the mean of its points
+    c.setZero();
+    for (const Eigen::Vector2d& p : h)
+      c += p;
+    if (!h.empty()) c /= static_cast<double>(h.size());
+  } else {
+    c /= 3.0 * area;
+  }
+  return s.origin + c.x() * s.e1 + c.y() * s.e2;
+}
+
 }  // namespace station::measure::detail

@@ -15,11 +15,11 @@ using nlohmann::json;
 // value, truth and error, and the second as "not measured" with the reason the fit stage gave, so the
 // operator sees which measurement is missing and why instead of a table that silently lacks a row.
 TEST(ReportMeasurements, AMeasurementNotTakenIsARowWithItsReason) {
-  const json taken = json::array({{{"key", "waist_girth"}, {"iso_name", "waist girth"}, {"value", 0.8123},
-                                   {"unit", "m"}}});
+  const json taken =
+      json::array({{{"key", "waist_girth"}, {"iso_name", "waist girth"}, {"value", 0.8123}, {"unit", "m"}}});
   const json truth = {{"waist_girth", {{"truth_m", 0.8100}, {"error_mm", 2.3}}}};
-  const json missing = json::array(
-      {{{"key", "calf_girth"}, {"reason", "measure: calf girth: no section below the knee"}}});
+  const json missing =
+      json::array({{{"key", "calf_girth"}, {"reason", "measure: calf girth: no section below the knee"}}});
   const std::string html = detail::measurementTableHtml(taken, truth, missing);
   EXPECT_NE(html.find("<td>waist_girth</td>"), std::string::npos) << html;
   EXPECT_NE(html.find("81.2 cm"), std::string::npos) << html;

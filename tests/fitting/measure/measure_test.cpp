@@ -7,6 +7,7 @@
 #include <map>
 
 #include "fitting/hanim/hanim.h"
+#include "fitting/measure/arm.h"
 #include "fitting/measure/measure.h"
 
 namespace station::measure {
@@ -217,6 +218,94 @@ TEST(Measure, SurfaceLevelledMeasurementsDoNotHangOnTheJoints) {
   for (const char* key : {"chest_girth", "neck_girth", "shoulder_breadth", "inseam", "stature"})
     EXPECT_LT(std::abs(va.at(key) - vb.at(key)), 0.002)
         << key << ": " << va.at(key) << " m with the joints, " << vb.at(key) << " m with the joints moved";
+}
+
+// Arm length and the upper-arm girth are taken between landmarks found on the arm's surface (shoulder top
+// above the armpit, the limb axes' crossing at the elbow, the wrist's narrowest section), so the joints'
+// places only aim the search. Moved as MakeHuman's sit against ours (shoulders 2 cm lateral and 1.5 cm lower,
+// elbows 2 cm forward, wrists 1 cm up the forearm), the joint-based arm length moved by 25 mm (the
+// joint-placed upper-arm girth by 0.9 mm).
+TEST(Measure, ArmMeasurementsDoNotHangOnTheJoints) {
+  const auto [mesh, landmarks] = genericSkin();
+  ASSERT_TRUE(mesh);
+  Landmarks moved = landmarks;
+  moved["l_shoulder"] += Vec3(0.02, -0.015, 0.0);
+  moved["r_shoulder"] += Vec3(-0.02, -0.015, 0.0);
+  moved["l_elbow"] += Vec3(0.0, 0.0, 0.02);
+  moved["r_elbow"] += Vec3(0.0, 0.0, 0.02);
+  for (const char* side : {"l_", "r_"}) {
+    const std::string wrist = std::string(side) + "wrist", elbow = std::string(side) + "elbow";
+    moved[wrist] += 0.01 * (landmarks.at(elbow) - landmarks.at(wrist)).normalized();
+  }
+  auto a = measureMesh(*mesh, landmarks);
+  auto b = measureMesh(*mesh, moved);
+  ASSERT_TRUE(a) << a.error().toString();
+  ASSERT_TRUE(b) << b.error().toString();
+  const std::map<std::string, double> va = byKey(*a), vb = byKey(*b);
+  for (const char* key : {"arm_length", "upper_arm_girth"})
+    EXPECT_LT(std::abs(va.at(key) - vb.at(key)), 0.002)
+        << key << ": " << va.at(key) << " m with the joints, " << vb.at(key) << " m with the joints moved";
+}
+
+// The arm's landmarks lie where a tape would find them: the shoulder point on the skin on top of the shoulder
+// (above the shoulder joint, within a few centimetres of it across), the elbow and the wrist inside the arm
+// near their joints; the length between them is the arm's, not the shoulder-to-wrist chord.
+TEST(Measure, ArmLandmarksAreOnTheArm) {
+  const auto [mesh, landmarks] = genericSkin();
+  ASSERT_TRUE(mesh);
+  for (const auto& [side, lateral] : {std::pair{"l_", 1.0}, std::pair{"r_", -1.0}}) {
+    const Vec3 sh = landmarks.at(std::string(side) + "shoulder"),
+               el = landmarks.at(std::string(side) + "elbow"), wr = landmarks.at(std::string(side) + "wrist");
+    auto arm = detail::armLandmarks(*mesh, sh, el, wr, lateral, side);
+    ASSERT_TRUE(arm) << arm.error().toString();
+    EXPECT_GT(arm->shoulder.y(), sh.y() + 0.02) << side;
+    EXPECT_LT(arm->shoulder.y(), sh.y() + 0.10) << side;
+    EXPECT_LT(std::abs(arm->shoulder.x() - sh.x()), 0.04) << side;
+    EXPECT_LT((arm->elbow - el).norm(), 0.03) << side;
+    EXPECT_LT((arm->wrist - wr).norm(), 0.03) << side;
+    EXPECT_GT(arm->upperAxis.dot((el - sh).normalized()), 0.97) << side;
+    const double length = (arm->shoulder - arm->elbow).norm() + (arm->elbow - arm->wrist).norm();
+    EXPECT_GT(length, (arm->shoulder - arm->wrist).norm()) << side;
+    EXPECT_NEAR(length, (sh - el).norm() + (el - wr).norm(), 0.06) << side;
+  }
+}
+
+// An arm the scan lost below the elbow: arm length and upper-arm girth are left out, each naming the arm and
+// what was not found; the other measurements are those of the whole body.
+TEST(Measure, AnArmWithoutItsForearmIsNamed) {
+  const auto [mesh, landmarks] = genericSkin();
+  ASSERT_TRUE(mesh);
+  // The forearm: every triangle within 4.5 cm of the elbow-wrist bone from 3 cm past the elbow to 3 cm before
+  // the wrist.
+  const Vec3 elbow = landmarks.at("l_elbow"), wrist = landmarks.at("l_wrist");
+  const Vec3 along = (wrist - elbow).normalized();
+  Mesh cut;
+  cut.positions = mesh->positions;
+  for (const Tri& t : mesh->triangles) {
+    bool forearm = true;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 d = mesh->positions[t[k]] - elbow;
+      forearm = forearm && d.dot(along) > 0.03 && d.dot(along) < (wrist - elbow).norm() - 0.03 &&
+                (d - d.dot(along) * along).norm() < 0.045;
+    }
+    if (!forearm) cut.triangles.push_back(t);
+  }
+  ASSERT_LT(cut.triangles.size(), mesh->triangles.size());
+  std::vector<Missing> missing;
+  auto lenient = measureMesh(cut, landmarks, 0.0, &missing);
+  ASSERT_TRUE(lenient) << lenient.error().toString();
+  ASSERT_EQ(missing.size(), 2u);
+  for (const Missing& m : missing) {
+    EXPECT_TRUE(m.key == "arm_length" || m.key == "upper_arm_girth") << m.key;
+    EXPECT_NE(m.reason.find("left arm's forearm"), std::string::npos) << m.reason;
+  }
+  auto whole = measureMesh(*mesh, landmarks);
+  ASSERT_TRUE(whole);
+  const std::map<std::string, double> all = byKey(*whole), taken = byKey(*lenient);
+  EXPECT_EQ(taken.size(), all.size() - 2);
+  // The hip's search reaches the generic body's forearms, which hang beside its hips: within 1 mm there.
+  for (const auto& [key, value] : taken)
+    EXPECT_NEAR(value, all.at(key), key == "hip_girth" ? 1e-3 : 1e-9) << key;
 }
 
 // Our skull base sits 6.5 cm in front of and 2 cm above MakeHuman's: the neck axis the search is aimed along
