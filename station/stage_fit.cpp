@@ -223,10 +223,14 @@ Result<json> runFitStage(const StageContext& context) {
   // The wrist turn serves photo-only sessions: where a scan follows, refinement fits the hands to it from the
   // straight generic hand better than from a turned one (whole chain: avatar -> truth mean +0.2..+1.1 mm on
   // four of six bodies with the turn).
-  // The foot tops fitted in the other side view likewise (whole chain: holes p95 +0.3..+1.6 mm with them).
+  // The foot tops fitted in the other side view likewise (whole chain: holes p95 +0.3..+1.6 mm with them),
+  // and the shoulder tops fitted to the front silhouette (whole chain, session 12: truth -> avatar per area
+  // +0.3..+0.6 mm on three of six bodies, base's neck p95 1.3 -> 6.3 mm: refinement blends the scan's
+  // displacements over the unscanned shoulder top and the moved photo shape no longer meets it).
   if (refining) {
     photoOptions.fitHands = false;
     photoOptions.fitFootTops = false;
+    photoOptions.fitShoulderTops = false;
   }
   STATION_ASSIGN_OR_RETURN(const std::optional<photo::Features> edited, operatorFeatures(context));
   context.progress.event(

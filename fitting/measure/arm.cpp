@@ -98,8 +98,8 @@ Result<Axis> limbAxis(const Mesh& mesh, const Vec3& from, const Vec3& to, double
   return axis;
 }
 
-Result<ArmLandmarks> armLandmarks(const Mesh& whole, const Vec3& shoulder, const Vec3& elbow, const Vec3& wrist,
-                                  double lateral, const char* side) {
+Result<ArmLandmarks> armLandmarks(const Mesh& whole, const Vec3& shoulder, const Vec3& elbow,
+                                  const Vec3& wrist, double lateral, const char* side) {
   const std::string arm = std::string("the ") + side + " arm";
   // The arm's region: cuts and the ray search only look at it.
   const Vec3 hand = wrist + 0.5 * (wrist - elbow);
@@ -111,7 +111,8 @@ Result<ArmLandmarks> armLandmarks(const Mesh& whole, const Vec3& shoulder, const
   });
   STATION_ASSIGN_OR_RETURN(const Axis upper,
                            limbAxis(mesh, shoulder, elbow, 0.35, 0.75, (arm + "'s upper arm").c_str()));
-  STATION_ASSIGN_OR_RETURN(const Axis fore, limbAxis(mesh, elbow, wrist, 0.2, 0.8, (arm + "'s forearm").c_str()));
+  STATION_ASSIGN_OR_RETURN(const Axis fore,
+                           limbAxis(mesh, elbow, wrist, 0.2, 0.8, (arm + "'s forearm").c_str()));
   ArmLandmarks out;
   out.upperAxis = upper.direction;
 
@@ -121,8 +122,12 @@ Result<ArmLandmarks> armLandmarks(const Mesh& whole, const Vec3& shoulder, const
   const Vec3 w = upper.point - fore.point;
   const double denom = 1 - b * b;
   const double minSin = std::sin(4.0 * 3.14159265358979323846 / 180.0);
-  auto onUpper = [&](const Vec3& p) { return upper.point + (p - upper.point).dot(upper.direction) * upper.direction; };
-  auto onFore = [&](const Vec3& p) { return fore.point + (p - fore.point).dot(fore.direction) * fore.direction; };
+  auto onUpper = [&](const Vec3& p) {
+    return upper.point + (p - upper.point).dot(upper.direction) * upper.direction;
+  };
+  auto onFore = [&](const Vec3& p) {
+    return fore.point + (p - fore.point).dot(fore.direction) * fore.direction;
+  };
   out.elbow = 0.5 * (onUpper(elbow) + onFore(elbow));
   if (denom > minSin * minSin) {
     const double d = upper.direction.dot(w), e = fore.direction.dot(w);
@@ -162,12 +167,14 @@ Result<ArmLandmarks> armLandmarks(const Mesh& whole, const Vec3& shoulder, const
   // skin point there, the last skin crossing is the shoulder's top.
   if (std::abs(upper.direction.y()) < 0.2)
     return Error(ErrorCode::kFailedPrecondition,
-                 "measure: " + arm + ": the upper arm is raised within 12 degrees of horizontal; the shoulder "
-                 "point is found for arms hanging or held out in the booth's A stance");
+                 "measure: " + arm +
+                     ": the upper arm is raised within 12 degrees of horizontal; the shoulder "
+                     "point is found for arms hanging or held out in the booth's A stance");
   const double uMid = (0.5 * (shoulder + elbow) - upper.point).dot(upper.direction);
   const double midGirth = girthAlong(mesh, upper, uMid);
   if (!std::isfinite(midGirth))
-    return Error(ErrorCode::kFailedPrecondition, "measure: " + arm + ": no section across the upper arm's middle");
+    return Error(ErrorCode::kFailedPrecondition,
+                 "measure: " + arm + ": no section across the upper arm's middle");
   struct Level {
     bool own = false;           // the arm's section is a closed loop of its own
     Vec3 inner = Vec3::Zero();  // its innermost point (towards the body's middle)
@@ -194,8 +201,9 @@ Result<ArmLandmarks> armLandmarks(const Mesh& whole, const Vec3& shoulder, const
   double uOwn = uMid, uJoined = (shoulder - upper.point).dot(upper.direction) - 0.05;
   Level below = level(uOwn);
   if (!below.own)
-    return Error(ErrorCode::kFailedPrecondition,
-                 "measure: " + arm + ": the upper arm's middle is no loop of its own; the armpit is not found");
+    return Error(
+        ErrorCode::kFailedPrecondition,
+        "measure: " + arm + ": the upper arm's middle is no loop of its own; the armpit is not found");
   if (level(uJoined).own)
     return Error(ErrorCode::kFailedPrecondition,
                  "measure: " + arm + ": the arm does not join the body up to 5 cm past the shoulder joint");

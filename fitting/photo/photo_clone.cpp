@@ -20,6 +20,7 @@
 #include "fitting/photo/plane_features.h"
 #include "fitting/photo/posture.h"
 #include "fitting/photo/shape_fit.h"
+#include "fitting/photo/shoulder_fit.h"
 #include "fitting/photo/silhouette.h"
 #include "fitting/photo/texture.h"
 #include "fitting/photo/view_checks.h"
@@ -338,6 +339,22 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
     fitContours(generic, kRightFoot, leftTop, FitView{}, FitView{}, legOptions, capture);
   }
   fitContours(generic, kArms, front, FitView{}, FitView{}, options, capture);
+  // The shoulders' tops onto the front silhouette's upper edge between the neck and the acromia.
+  if (options.fitShoulderTops) {
+    const PlaneFeature *nl = findFeature(pF, "neck_l"), *nr = findFeature(pF, "neck_r"),
+                       *al = findFeature(pF, "l_acromion"), *ar = findFeature(pF, "r_acromion");
+    if (nl && nr && al && ar) {
+      std::vector<std::uint8_t> movable = verticesUnder(generic, {"skullbase"});
+      for (std::uint8_t& m : movable)
+        m = !m;
+      const ShoulderFitReport shoulders =
+          fitShoulderTops(front, generic.skin.triangles, movable, {nl->hy.x(), -nr->hy.x()},
+                          {nl->hy.y(), nr->hy.y()}, {al->hy.x(), -ar->hy.x()}, capture);
+      logger("photo")->debug("shoulder tops: {} + {} columns, largest move {:.1f} / {:.1f} mm",
+                             shoulders.columns[0], shoulders.columns[1], 1000 * shoulders.maxMove[0],
+                             1000 * shoulders.maxMove[1]);
+    }
+  }
   logger("photo")->debug("fine fit: y range {:.3f} .. {:.3f}", yRange(capture).first, yRange(capture).second);
   result.timings.shape = msSince(t2);
   // 5. Face and head: a smooth deformation of the neck and head to the face views' features and

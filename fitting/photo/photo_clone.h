@@ -49,6 +49,9 @@ struct PhotoOptions {
   // Fit each foot's top in the other side view (where it is the far foot) and keep the near view's foot tops
   // from stretching up to the far foot; false: both feet fitted to their own side views only.
   bool fitFootTops = true;
+  // Move each shoulder's top between the neck and the acromion onto the front silhouette's upper edge
+  // (shoulder_fit.h); false: the generic body's shoulder slope stays.
+  bool fitShoulderTops = true;
   double maxHandTurnDeg = 60.0;  // largest wrist turn the hand fit may choose
 };
 

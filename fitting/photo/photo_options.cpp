@@ -39,6 +39,11 @@ ConfigSchema photoConfigSchema() {
             "fit each foot's top in the other side view, where it is the far foot (the near view's foot top "
             "is the far foot's edge; photo-only sessions: with a scan to refine onto the feet are fitted to "
             "it); false: each foot fitted to its own side view only");
+  s.addBool(
+      "fitting.photo.fit_shoulder_tops", d.fitShoulderTops,
+      "move each shoulder's top between the neck and the acromion onto the front silhouette's upper edge "
+      "(photo-only sessions: with a scan to refine onto, refinement shapes the shoulder); false: the "
+      "generic body's shoulder slope stays");
   s.addDouble("fitting.photo.max_hand_turn", d.maxHandTurnDeg, 0, 120, "deg",
               "largest wrist turn the hand fit may choose");
   return s;
@@ -63,6 +68,7 @@ Result<PhotoOptions> photoOptionsFromConfig(const Config& c) {
   o.fitHands = c.getBool("fitting.photo.fit_hands");
   o.maxHandTurnDeg = c.getDouble("fitting.photo.max_hand_turn");
   o.fitFootTops = c.getBool("fitting.photo.fit_foot_tops");
+  o.fitShoulderTops = c.getBool("fitting.photo.fit_shoulder_tops");
   if (o.warnBrightness < o.minBrightness) {
     return Error(ErrorCode::kInvalidArgument,
                  "fitting.photo.warn_brightness must be >= fitting.photo.min_brightness");

@@ -1,6 +1,6 @@
 station_test(NAME photo_test LABEL fitting
   SOURCES photo_clone_test.cpp photo_posture_test.cpp photo_face_test.cpp photo_legs_test.cpp
-          photo_joints_test.cpp photo_side_test.cpp photo_extremities_test.cpp
+          photo_joints_test.cpp photo_side_test.cpp photo_extremities_test.cpp photo_shoulder_test.cpp
           photo_posture_stability_test.cpp
           photo_bench_test.cpp
   DEPS station::photo station::sim station::render station::raycast)

@@ -52,9 +52,10 @@ struct MakeHumanClone {
   std::string error;
 };
 
-// The fast tests' options: no texture, the head from the body views; `fitHands` as given.
+// The fast tests' options: no texture, the head from the body views; `fitHands` and `fitShoulderTops` as
+// given.
 inline MakeHumanClone cloneMakeHuman(const std::filesystem::path& makehumanDir, const std::string& preset,
-                                     bool fitHands) {
+                                     bool fitHands, bool fitShoulderTops = true) {
   MakeHumanClone out;
   auto booth = sim::SimBooth::create(makeHumanPhotoBooth(makehumanDir, preset));
   if (!booth) {
@@ -67,6 +68,7 @@ inline MakeHumanClone cloneMakeHuman(const std::filesystem::path& makehumanDir, 
   options.texture = false;
   options.fitFace = false;
   options.fitHands = fitHands;
+  options.fitShoulderTops = fitShoulderTops;
   const body::GenericBody& generic = body::buildGenericBody();
   auto clone = photoClone(generic, out.views, options);
   if (!clone) {

@@ -13,8 +13,9 @@
 // extraction alone, the stage's floor) and time_ms (the whole stage) are printed side by side. The JSON also
 // has iou_truth_mesh (the true body's silhouette against the photo's: the ceiling), silhouette_xor_by_region
 // (where avatar and photo silhouettes differ, per body region) and turned_triangles (rest shape against the
-// generic's); $STATION_PHOTO_BENCH_FIT_HANDS=0 runs without the wrist turn. After the cases a second table:
-// the joint mean with each joint's offset averaged over the other MakeHuman bodies in the same pose removed
+// generic's); $STATION_PHOTO_BENCH_FIT_HANDS=0 runs without the wrist turn,
+// $STATION_PHOTO_BENCH_FIT_SHOULDERS=0 without the shoulder-top fit. After the cases a second table: the
+// joint mean with each joint's offset averaged over the other MakeHuman bodies in the same pose removed
 // (leave-one-out; JSON joint_mean_bias_removed_mm, joint_error_bias_removed_mm), and both per joint.
 // Usage: photo_bench [body,...]   (default: all six presets; "builtin" = the sim's procedural visitor)
 #include <nlohmann/json.hpp>
@@ -247,6 +248,8 @@ int run(int argc, char** argv) {
           cloneOptions.fitFace = std::string(ff) != "0";
         if (const char* fh = std::getenv("STATION_PHOTO_BENCH_FIT_HANDS"))
           cloneOptions.fitHands = std::string(fh) != "0";
+        if (const char* fs = std::getenv("STATION_PHOTO_BENCH_FIT_SHOULDERS"))
+          cloneOptions.fitShoulderTops = std::string(fs) != "0";
         result = photo::photoClone(generic, views, cloneOptions);
         times.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
