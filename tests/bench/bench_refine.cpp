@@ -27,6 +27,7 @@
 #include "core/parallel.h"
 #include "core/raycast/ray_caster.h"
 #include "core/render/render.h"
+#include "core/units.h"
 #include "fitting/animation/bvh.h"
 #include "fitting/animation/retarget.h"
 #include "fitting/avatar/motion_check.h"
@@ -847,12 +848,16 @@ int main(int argc, char** argv) {
         continue;
       }
       Mesh mesh = std::move(*m);
-      // Units: scale so the height is plausible (MakeHuman exports are in decimetres).
+      // Units as the station's scan import finds them: the one that makes the height a person's (MakeHuman
+      // exports are in decimetres; this bench's own guess read their 17 dm as 17 cm until session 12).
       const Eigen::AlignedBox3d box = boundingBox(mesh);
-      const double h = box.max().y() - box.min().y();
-      const double unit = h > 10 ? 0.01 : (h > 3 ? 0.1 : 1.0);
+      const auto unit = detectUnitFromHeight(box.max().y() - box.min().y());
+      if (!unit) {
+        std::printf("%s: %s\n", name.c_str(), unit.error().toString().c_str());
+        continue;
+      }
       for (Vec3& p : mesh.positions)
-        p *= unit;
+        p *= metresPerUnit(*unit);
       sim::placeOnFloor(mesh);
       mesh.normals = computeVertexNormals(mesh);
       Scan scan;
