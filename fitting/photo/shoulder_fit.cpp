@@ -10,11 +10,11 @@
 namespace station::photo {
 namespace {
 
-constexpr double kColumn = 0.005;     // column width along x (m)
-constexpr double kMaxMove = 0.04;     // farthest edge searched from the skin's top (m)
-constexpr double kDepth = 0.07;       // the move fades to none this far below the top (m)
-constexpr double kNeckFade = 0.015;   // fade-in past the neck's side (m)
-constexpr double kArmFade = 0.02;     // fade-out past the acromion (m)
+constexpr double kColumn = 0.005;    // column width along x (m)
+constexpr double kMaxMove = 0.04;    // farthest edge searched from the skin's top (m)
+constexpr double kDepth = 0.07;      // the move fades to none this far below the top (m)
+constexpr double kNeckFade = 0.015;  // fade-in past the neck's side (m)
+constexpr double kArmFade = 0.02;    // fade-out past the acromion (m)
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxTurnCos = 0.5;  // a triangle's normal may turn by at most 60 degrees
 
@@ -53,9 +53,9 @@ double smoothStep(double t) {
 }  // namespace
 
 ShoulderFitReport fitShoulderTops(const FitView& front, std::span<const Tri> triangles,
-                                  const std::vector<std::uint8_t>& movable, const std::array<double, 2>& neckX,
-                                  const std::array<double, 2>& ceiling, const std::array<double, 2>& acromionX,
-                                  std::vector<Vec3>& P) {
+                                  const std::vector<std::uint8_t>& movable,
+                                  const std::array<double, 2>& neckX, const std::array<double, 2>& ceiling,
+                                  const std::array<double, 2>& acromionX, std::vector<Vec3>& P) {
   ShoulderFitReport report;
   std::array<double, 2> start = neckX;
   if (!front.camera || !front.mask || movable.size() != P.size()) return report;
@@ -136,7 +136,8 @@ ShoulderFitReport fitShoulderTops(const FitView& front, std::span<const Tri> tri
       if (logger("photo")->should_log(spdlog::level::debug)) {
         std::string list;
         for (int k = 0; k < columns; ++k)
-          if (std::isfinite(move[k])) list += fmt::format(" {:.3f}:{:+.1f}", s * (x0 + k * kColumn), 1000 * move[k]);
+          if (std::isfinite(move[k]))
+            list += fmt::format(" {:.3f}:{:+.1f}", s * (x0 + k * kColumn), 1000 * move[k]);
         logger("photo")->debug("shoulder top {} pass {}: x m: move mm{}", side == 0 ? "left" : "right", pass,
                                list);
       }

@@ -16,7 +16,7 @@
 namespace station::photo {
 
 struct ShoulderFitReport {
-  std::array<int, 2> columns{0, 0};        // columns of the front view fitted (left, right shoulder)
+  std::array<int, 2> columns{0, 0};         // columns of the front view fitted (left, right shoulder)
   std::array<double, 2> maxMove{0.0, 0.0};  // largest vertical move (m) of a vertex, per shoulder
 };
 
@@ -31,8 +31,8 @@ struct ShoulderFitReport {
 // acromion. A triangle of `triangles` (the skin's) the moves would turn by more than 60 degrees has its
 // corners' moves halved until none does (at most six times, then dropped). Two passes.
 ShoulderFitReport fitShoulderTops(const FitView& front, std::span<const Tri> triangles,
-                                  const std::vector<std::uint8_t>& movable, const std::array<double, 2>& neckX,
-                                  const std::array<double, 2>& ceiling, const std::array<double, 2>& acromionX,
-                                  std::vector<Vec3>& capture);
+                                  const std::vector<std::uint8_t>& movable,
+                                  const std::array<double, 2>& neckX, const std::array<double, 2>& ceiling,
+                                  const std::array<double, 2>& acromionX, std::vector<Vec3>& capture);
 
 }  // namespace station::photo

@@ -71,8 +71,9 @@ TEST(PhotoShoulders, TopsFollowTheFrontSilhouette) {
   const testing::MakeHumanClone kept = testing::cloneMakeHuman(base.parent_path(), "base", true, false);
   ASSERT_TRUE(kept.error.empty()) << kept.error;
   const Profile with = shoulderProfile(fitted), without = shoulderProfile(kept);
-  std::printf("shoulder tops against the truth: mean %.1f / largest %.1f mm (the generic slope: %.1f / %.1f)\n",
-              1e3 * with.meanAbs, 1e3 * with.maxAbs, 1e3 * without.meanAbs, 1e3 * without.maxAbs);
+  std::printf(
+      "shoulder tops against the truth: mean %.1f / largest %.1f mm (the generic slope: %.1f / %.1f)\n",
+      1e3 * with.meanAbs, 1e3 * with.maxAbs, 1e3 * without.meanAbs, 1e3 * without.maxAbs);
   // Measured: 4.9 / 13.5 mm fitted (the largest by the neck, where the silhouette's edge curves up into it),
   // 12.6 / 24.6 mm with the generic slope.
   EXPECT_LT(with.meanAbs, 0.007);
