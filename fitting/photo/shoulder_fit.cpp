@@ -157,12 +157,10 @@ ShoulderFitReport fitShoulderTops(const FitView& front, std::span<const Tri> tri
         if (below >= kDepth) continue;
         dy[v] = fade * 0.5 * (1 + std::cos(kPi * below / kDepth)) * m;
       }
-      // No triangle may turn over, nor by more than 45 degrees (the skin there may already lean against the
+      // No triangle may turn over, nor by more than 60 degrees (the skin there may already lean against the
       // generic body's): the moves of a triangle that would are halved (at most six times, then dropped) for
       // its corners.
-      std::vector<Vec3> before(P.size());
-      for (std::size_t v = 0; v < P.size(); ++v)
-        before[v] = P[v];
+      const std::vector<Vec3> before = P;
       auto normalOf = [](const std::vector<Vec3>& X, const Tri& t) {
         return (X[t[1]] - X[t[0]]).cross(X[t[2]] - X[t[0]]);
       };
