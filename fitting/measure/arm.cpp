@@ -136,12 +136,19 @@ Result<ArmLandmarks> armLandmarks(const Mesh& whole, const Vec3& shoulder, const
     if ((crossing - elbow).norm() < 0.1) out.elbow = crossing;
   }
 
-  // Wrist: the narrowest section across the forearm's axis from 5 cm before the wrist joint to 2 cm past it
-  // (5 mm steps, refined by a parabola through the smallest and its neighbours).
+  // Wrist: where the hand begins. Across the forearm's axis from 5 cm before the wrist joint to 4 cm past it
+  // (5 mm steps), the narrowest section, then, going on towards the hand, the section where the girth has
+  // risen kHandRise above that narrowest one (interpolated between the steps): the heel of the hand. The
+  // narrowest section alone slid along the flat bottom of the crease: a range scan fills the crease by a
+  // millimetre or so (its noise, the fused surface's rounding), the girth profile there is flat to 2-5 mm
+  // over 2 cm, and the minimum of a scanned wrist sat 5-10 mm before the truth's; the rise onto the hand is
+  // steep (about 2 mm of girth per mm) and moves with neither. Without such a rise in the range, the
+  // narrowest section (parabola-refined) stands.
   const double uw = (wrist - fore.point).dot(fore.direction);
   constexpr double kStep = 0.005;
+  constexpr double kHandRise = 0.012;
   std::vector<double> u, g;
-  for (double x = uw - 0.05; x <= uw + 0.02 + 1e-9; x += kStep) {
+  for (double x = uw - 0.05; x <= uw + 0.04 + 1e-9; x += kStep) {
     const double girth = girthAlong(mesh, fore, x);
     if (std::isfinite(girth)) {
       u.push_back(x);
@@ -153,11 +160,19 @@ Result<ArmLandmarks> armLandmarks(const Mesh& whole, const Vec3& shoulder, const
                  "measure: " + arm + ": no section across the forearm by the wrist");
   std::size_t k = 0;
   for (std::size_t i = 1; i < g.size(); ++i)
-    if (g[i] < g[k]) k = i;
+    if (u[i] <= uw + 0.02 + 1e-9 && g[i] < g[k]) k = i;
   double uBest = u[k];
   if (k > 0 && k + 1 < g.size() && u[k + 1] - u[k - 1] < 2.5 * kStep) {
     const double curvature = g[k - 1] - 2 * g[k] + g[k + 1];
     if (curvature > 1e-12) uBest += 0.5 * kStep * (g[k - 1] - g[k + 1]) / curvature;
+  }
+  for (std::size_t i = k + 1; i < g.size(); ++i) {
+    if (u[i] - u[i - 1] > 1.5 * kStep) break;  // a gap in the sections: the rise is not traced
+    if (g[i] >= g[k] + kHandRise) {
+      const double f = (g[k] + kHandRise - g[i - 1]) / (g[i] - g[i - 1]);
+      uBest = u[i - 1] + f * (u[i] - u[i - 1]);
+      break;
+    }
   }
   out.wrist = fore.point + uBest * fore.direction;
 

@@ -5,10 +5,13 @@
 
 #include <cmath>
 #include <map>
+#include <random>
 
 #include "fitting/hanim/hanim.h"
 #include "fitting/measure/arm.h"
 #include "fitting/measure/measure.h"
+#include "sim/body.h"
+#include "tests/support/test_data.h"
 
 namespace station::measure {
 namespace {
@@ -221,7 +224,7 @@ TEST(Measure, SurfaceLevelledMeasurementsDoNotHangOnTheJoints) {
 }
 
 // Arm length and the upper-arm girth are taken between landmarks found on the arm's surface (shoulder top
-// above the armpit, the limb axes' crossing at the elbow, the wrist's narrowest section), so the joints'
+// above the armpit, the limb axes' crossing at the elbow, the hand's start at the wrist), so the joints'
 // places only aim the search. Moved as MakeHuman's sit against ours (shoulders 2 cm lateral and 1.5 cm lower,
 // elbows 2 cm forward, wrists 1 cm up the forearm), the joint-based arm length moved by 25 mm (the
 // joint-placed upper-arm girth by 0.9 mm).
@@ -266,7 +269,51 @@ TEST(Measure, ArmLandmarksAreOnTheArm) {
     EXPECT_GT(arm->upperAxis.dot((el - sh).normalized()), 0.97) << side;
     const double length = (arm->shoulder - arm->elbow).norm() + (arm->elbow - arm->wrist).norm();
     EXPECT_GT(length, (arm->shoulder - arm->wrist).norm()) << side;
-    EXPECT_NEAR(length, (sh - el).norm() + (el - wr).norm(), 0.06) << side;
+    // Longer than the joints' chain: the shoulder point is on the skin above the joint, the wrist at the
+    // hand's start past the wrist joint (66 mm in all on the generic skin).
+    EXPECT_NEAR(length, (sh - el).norm() + (el - wr).norm(), 0.08) << side;
+  }
+}
+
+// The wrist is where the hand begins, not the crease's lowest point: a range scan fills the crease by about a
+// millimetre (noise, the fused surface's rounding), the girth profile's bottom is flat to a few millimetres
+// over 2 cm, and the narrowest section slid 5-10 mm up the forearm there (the avatar's arm length read that
+// much short on four of six MakeHuman bodies); the rise onto the hand is steep and stays. Here the forearm
+// and hand skin of MakeHuman's base body gets a scan's noise, 0.8 mm radially (five seeds): the wrist
+// landmark spreads by under 3 mm along the forearm (1.0-1.1 mm; the narrowest section spread by 6.1-7.6 mm).
+TEST(Measure, ScanNoiseDoesNotMoveTheWrist) {
+  STATION_REQUIRE_SHARED(skeleton, "bodies/makehuman/default.mhskel");
+  sim::BodyOptions options;
+  options.source = sim::BodySource::kMakeHuman;
+  options.makehumanDir = skeleton.parent_path();
+  auto body = sim::loadBody(options);
+  ASSERT_TRUE(body) << body.error().toString();
+  std::map<std::string, Vec3> joints;
+  for (const sim::NamedPoint& j : body->joints)
+    joints[j.name] = j.position;
+  for (const auto& [side, lateral] : {std::pair{"l_", 1.0}, std::pair{"r_", -1.0}}) {
+    const Vec3 sh = joints.at(std::string(side) + "shoulder"), el = joints.at(std::string(side) + "elbow"),
+               wr = joints.at(std::string(side) + "wrist");
+    const Vec3 along = (wr - el).normalized();
+    double lo = 1e9, hi = -1e9;
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      std::mt19937 random(seed);
+      std::normal_distribution<double> noise(0.0, 0.0008);
+      Mesh noisy = body->mesh;
+      for (Vec3& p : noisy.positions) {
+        const Vec3 d = p - el;
+        const double u = d.dot(along);
+        const Vec3 radial = d - u * along;
+        if (u < 0.05 || radial.norm() > 0.08 || radial.norm() < 1e-6) continue;
+        p += noise(random) * radial.normalized();
+      }
+      auto arm = detail::armLandmarks(noisy, sh, el, wr, lateral, side);
+      ASSERT_TRUE(arm) << arm.error().toString();
+      const double u = (arm->wrist - el).dot(along);
+      lo = std::min(lo, u);
+      hi = std::max(hi, u);
+    }
+    EXPECT_LT(hi - lo, 0.003) << side << ": the wrist landmark spread " << 1000 * (hi - lo) << " mm";
   }
 }
 
