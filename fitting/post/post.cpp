@@ -63,7 +63,7 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
   }
   if (scan != nullptr && options.straddleScan)
     detail::straddleScan(generic, *scan, options, fitted.provenance, capture, report);
-  if (options.shoulderSpline) detail::shoulderSpline(generic, options, capture, report);
+  if (options.shoulderSpline) detail::shoulderSpline(generic, options, fitted.provenance, capture, report);
   if (options.floorContact) detail::liftOntoFloor(options, capture, report);
   // No step may fold the skin: where a triangle (in the default pose) turned against the generic body's
   // orientation while it did not before post-processing, its corners and their neighbours go back where

@@ -36,9 +36,11 @@ void straddleScan(const body::GenericBody& generic, const refine::ScanIndex& sca
                   PostReport& report);
 
 // Hermite spline over each shoulder top (mid-shoulder -> end-shoulder, tangent towards the second contour
-// of the upper arm); vertices farther than the tolerance from it move onto it.
+// of the upper arm); vertices farther than the tolerance from it move onto it, except those projection landed
+// on the scan (provenance scan: the range surface is the visitor's, the spline only stands in for it).
 void shoulderSpline(const body::GenericBody& generic, const PostOptions& options,
-                    std::vector<Vec3>& positions, PostReport& report);
+                    const std::vector<avatar::Provenance>& provenance, std::vector<Vec3>& positions,
+                    PostReport& report);
 
 // Lifts every position below options.floorHeight onto it (a flat sole where the foot stands) and counts them.
 void liftOntoFloor(const PostOptions& options, std::vector<Vec3>& positions, PostReport& report);

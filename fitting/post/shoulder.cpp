@@ -1,5 +1,6 @@
 // Shoulder rebuilt with Hermite splines (paper §2.3.2): mid-shoulder (neck base), end-shoulder (the arm's
-// boundary contour) and the point two contours down the upper arm are the control points.
+// boundary contour) and the point two contours down the upper arm are the control points. Only skin the scan
+// did not set moves onto it.
 #include <algorithm>
 #include <cmath>
 
@@ -15,7 +16,8 @@ Vec3 hermite(const Vec3& p0, const Vec3& t0, const Vec3& p1, const Vec3& t1, dou
 }
 
 void oneShoulder(const body::GenericBody& generic, int armSegment, const PostOptions& options,
-                 std::vector<Vec3>& positions, PostReport& report) {
+                 const std::vector<avatar::Provenance>& provenance, std::vector<Vec3>& positions,
+                 PostReport& report) {
   const body::SkinSegment& yoke = generic.segments[*hanim::segmentIndex("t1")];
   const body::SkinSegment& arm = generic.segments[armSegment];
   if (yoke.contours.size() < 3 || arm.contours.size() < 3) return;
@@ -54,7 +56,10 @@ void oneShoulder(const body::GenericBody& generic, int armSegment, const PostOpt
     for (std::size_t i = 0; i < curve.size(); ++i)
       curve[i] = hermite(p0, t0, p1, t1, static_cast<double>(i) / (curve.size() - 1));
     for (std::size_t c = 1; c < last; ++c) {
-      Vec3& p = positions[yoke.contours[c][col.k]];
+      // Skin projection landed on the scan is the visitor's: the spline only stands in where it did not.
+      const std::uint32_t v = yoke.contours[c][col.k];
+      if (v < provenance.size() && provenance[v] == avatar::Provenance::kScan) continue;
+      Vec3& p = positions[v];
       // Closest point of the sampled curve (projection onto its polyline).
       Vec3 best = curve[0];
       double bestD = 1e9;
@@ -78,9 +83,10 @@ void oneShoulder(const body::GenericBody& generic, int armSegment, const PostOpt
 }  // namespace
 
 void shoulderSpline(const body::GenericBody& generic, const PostOptions& options,
-                    std::vector<Vec3>& positions, PostReport& report) {
-  oneShoulder(generic, *hanim::segmentIndex("l_upperarm"), options, positions, report);
-  oneShoulder(generic, *hanim::segmentIndex("r_upperarm"), options, positions, report);
+                    const std::vector<avatar::Provenance>& provenance, std::vector<Vec3>& positions,
+                    PostReport& report) {
+  oneShoulder(generic, *hanim::segmentIndex("l_upperarm"), options, provenance, positions, report);
+  oneShoulder(generic, *hanim::segmentIndex("r_upperarm"), options, provenance, positions, report);
 }
 
 }  // namespace station::post::detail

@@ -223,6 +223,46 @@ TEST(Post, ShoulderSplineRepairsADent) {
   EXPECT_LT(worst, 0.015);  // from 25 mm down to the spline's distance from the generic shoulder
 }
 
+// The spline stands in for the shoulder top where projection did not set it: a vertex projection landed on
+// the scan stays on the scan however far it lies from the spline. On whole sessions the spline pulled such
+// skin up to 21 mm off the scan (MakeHuman base: vertex 4570 1.8 -> 20.7 mm from it), the shoulder top 10 mm
+// low, and truth -> avatar per area on male_heavy_short read 8.1 mm (7.5 with scan skin kept; docs/refine
+// "Session 13"). The same dent as above: with provenance scan nothing moves; photo-set, it is repaired.
+TEST(Post, ShoulderSplineLeavesScanSkinOnTheScan) {
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  const body::SkinSegment& yoke = generic().segments[*hanim::segmentIndex("t1")];
+  const std::vector<std::uint32_t>& armRing =
+      generic().segments[*hanim::segmentIndex("l_upperarm")].contours[0];
+  const std::vector<std::uint32_t>& middle = yoke.contours[yoke.contours.size() / 2];
+  const std::vector<Vec3f> normals = computeVertexNormals(generic().skin);
+  std::vector<std::uint32_t> dented;
+  for (std::size_t k = 0; k < middle.size(); ++k) {
+    if (std::find(armRing.begin(), armRing.end(), yoke.contours[0][k]) == armRing.end()) continue;
+    fitted.restPositions[middle[k]] -= 0.025 * normals[middle[k]].cast<double>();
+    dented.push_back(middle[k]);
+  }
+  ASSERT_FALSE(dented.empty());
+  PostOptions options;
+  options.correctJoints = false;
+  options.untangleRest = options.untangleMotion = false;  // the spline alone (untangling smooths a dent)
+  for (const avatar::Provenance provenance : {avatar::Provenance::kScan, avatar::Provenance::kPhoto}) {
+    avatar::FittedBody f = fitted;
+    std::fill(f.provenance.begin(), f.provenance.end(), provenance);
+    auto report = postProcess(generic(), nullptr, options, f);
+    ASSERT_TRUE(report) << report.error().toString();
+    double moved = 0;
+    for (std::uint32_t v : dented)
+      moved = std::max(moved, (f.restPositions[v] - fitted.restPositions[v]).norm());
+    if (provenance == avatar::Provenance::kScan) {
+      EXPECT_EQ(report->shoulderVerticesMoved, 0u);
+      EXPECT_LT(moved, 1e-9);
+    } else {
+      EXPECT_GT(report->shoulderVerticesMoved, 0u);
+      EXPECT_GT(moved, 0.01);
+    }
+  }
+}
+
 TEST(Post, SunkSolesAreLiftedOntoTheFloorAndNothingElseMoves) {
   avatar::FittedBody fitted = avatar::genericFitted(generic());
   fitted.pose.rootTranslation = Vec3(0, -0.012, 0);  // the whole body 12 mm down: the soles under the floor
