@@ -190,6 +190,12 @@ Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& norm
 
 Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeight, double depth,
                             double width) {
+  STATION_ASSIGN_OR_RETURN(const CrotchSaddle saddle, crotchSaddle(mesh, x, z, minHeight, depth, width));
+  return saddle.height;
+}
+
+Result<CrotchSaddle> crotchSaddle(const Mesh& mesh, double x, double z, double minHeight, double depth,
+                                  double width) {
   // Only triangles that can hold the crotch: within `width` of the sagittal line x, above minHeight.
   std::vector<const Tri*> near;
   for (const Tri& t : mesh.triangles) {
@@ -218,16 +224,27 @@ Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeig
     }
     return best;
   };
+  return crotchSaddle(lowest, x, z, depth, width);
+}
+
+Result<CrotchSaddle> crotchSaddle(const std::function<double(double, double)>& lowest, double x, double z,
+                                  double depth, double width) {
   // Along the body the underside rises towards the pubis in front and the buttocks behind, so the lowest
   // of the lines is the crotch wherever the landmark's z put the search.
   const int steps = static_cast<int>(std::ceil(std::max(0.0, depth) / 0.005));
-  auto lowPoint = [&](double xi) {
+  auto lowPoint = [&](double xi, double* at = nullptr) {
     double best = std::numeric_limits<double>::infinity();
-    for (int i = -steps; i <= steps; ++i)
-      best = std::min(best, lowest(xi, z + 0.005 * i));
+    for (int i = -steps; i <= steps; ++i) {
+      const double y = lowest(xi, z + 0.005 * i);
+      if (y < best) {
+        best = y;
+        if (at) *at = z + 0.005 * i;
+      }
+    }
     return best;
   };
-  const double start = lowPoint(x);
+  CrotchSaddle saddle{0, x, z};
+  const double start = lowPoint(x, &saddle.z);
   if (!std::isfinite(start))
     return Error(ErrorCode::kNotFound,
                  "measure: no surface above the floor between the legs (crotch not found)");
@@ -235,17 +252,20 @@ Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeig
   // midpoint sits a few millimetres off it, and the gap's sides fall by about a centimetre per centimetre).
   constexpr double kStep = 0.001, kMaxRise = 0.005;
   const int reach = static_cast<int>(std::floor(std::max(0.0, width) / kStep + 1e-9));
-  double best = start;
+  saddle.height = start;
   for (const int direction : {-1, 1}) {
-    double at = start;
+    double at = start, atZ = saddle.z, atX = x;
     for (int k = 1; k <= reach; ++k) {
-      const double next = lowPoint(x + direction * k * kStep);
+      double nextZ = z;
+      const double next = lowPoint(x + direction * k * kStep, &nextZ);
       if (!std::isfinite(next) || next <= at || next - at > kMaxRise) break;
       at = next;
+      atZ = nextZ;
+      atX = x + direction * k * kStep;
     }
-    best = std::max(best, at);
+    if (at > saddle.height) saddle = {at, atX, atZ};
   }
-  return best;
+  return saddle;
 }
 
 Result<std::vector<Measurement>> measureMesh(const Mesh& mesh, const Landmarks& landmarks, double floorY,

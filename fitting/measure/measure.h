@@ -4,6 +4,7 @@
 // capture pose, landmarks = its joint centres) and any mesh with joint positions (e.g. the truth body), so
 // the two compare like for like. Definitions: fitting/measure/README.md.
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -48,6 +49,19 @@ Result<double> convexGirth(const Mesh& mesh, const Vec3& point, const Vec3& norm
 // start comes from (x, z); the saddle itself is found on the surface.
 Result<double> crotchHeight(const Mesh& mesh, double x, double z, double minHeight, double depth = 0.15,
                             double width = 0.02);
+
+// The saddle crotchHeight finds, on any surface: `lowest(x', z')` is the lowest surface point above the
+// search's floor on the vertical line through (x', z') (infinity when none), e.g. a ray cast up from the
+// floor through a scan. Returns the saddle's height and where it is (x', z'). Errors: no surface on the start
+// line.
+struct CrotchSaddle {
+  double height = 0, x = 0, z = 0;  // m
+};
+Result<CrotchSaddle> crotchSaddle(const std::function<double(double, double)>& lowest, double x, double z,
+                                  double depth = 0.15, double width = 0.02);
+// crotchHeight's saddle with its place, on a mesh.
+Result<CrotchSaddle> crotchSaddle(const Mesh& mesh, double x, double z, double minHeight, double depth = 0.15,
+                                  double width = 0.02);
 
 // Largest distance (m) the mesh's lowest point may lie from the floor given to measureMesh: the avatar's
 // soles sink up to ~2 cm below the booth floor; a mesh 20 cm off is not standing on it (another frame).

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "fitting/hanim/hanim.h"
@@ -64,6 +65,8 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
   if (scan != nullptr && options.straddleScan)
     detail::straddleScan(generic, *scan, options, fitted.provenance, capture, report);
   if (options.shoulderSpline) detail::shoulderSpline(generic, options, fitted.provenance, capture, report);
+  if (scan != nullptr && options.crotchContact)
+    detail::crotchOntoScan(generic, *scan, options, fitted, capture, report);
   if (options.floorContact) detail::liftOntoFloor(options, capture, report);
   // No step may fold the skin: where a triangle (in the default pose) turned against the generic body's
   // orientation while it did not before post-processing, its corners and their neighbours go back where
@@ -139,6 +142,11 @@ std::string postReportJson(const PostReport& r) {
                    {"projected", r.contoursProjected}, {"vertices_reprojected", r.verticesReprojected}};
   j["straddle"] = {{"vertices", r.verticesStraddled}, {"mean_offset_m", r.straddleMeanOffset}};
   j["shoulder"] = {{"vertices_moved", r.shoulderVerticesMoved}, {"max_move_m", r.shoulderMaxMove}};
+  auto finiteOrNull = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  j["crotch"] = {{"scan_height_m", finiteOrNull(r.crotchScanHeight)},
+                 {"above_scan_before_m", finiteOrNull(r.crotchAboveScanBefore)},
+                 {"above_scan_after_m", finiteOrNull(r.crotchAboveScanAfter)},
+                 {"vertices_moved", r.crotchVerticesMoved}};
   j["floor"] = {{"vertices_lifted", r.floorVerticesLifted}, {"max_lift_m", r.floorMaxLift}};
   nlohmann::json joints = nlohmann::json::array();
   for (const auto& m : r.joints)

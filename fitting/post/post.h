@@ -3,9 +3,11 @@
 // the generic orientation, contours projected onto their plane and re-projected onto the scan, the
 // shoulder rebuilt with a Hermite spline where projection went wrong, and the elbow and knee joint centres
 // moved to the centre of their contour with P' = P M M'^-1 so the skin does not move. The visitor stands
-// on the floor: skin that sank below it (unseen soles) is lifted onto it.
+// on the floor: skin that sank below it (unseen soles) is lifted onto it; the crotch comes down onto the
+// scan's where the skin's sparse midline could not.
 
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -30,6 +32,8 @@ struct PostOptions {
   double shoulderTolerance = 0.012;   // shoulder vertices farther than this from the spline move onto it (m)
   bool correctJoints = true;          // elbows and knees to the centre of their contour
   bool floorContact = true;           // no skin below the floor: soles that sank under it are lifted onto it
+  bool crotchContact = true;          // the avatar's crotch (saddle between the thighs) down onto the scan's
+  double crotchMaxLowering = 0.02;    // ... when it stands at most this far above it (m)
   double floorHeight = 0;             // the standing surface's height in the capture (world) frame (m)
   bool untangleRest = true;           // straighten default-pose triangles turned over against the generic's
   bool untangleMotion = true;         // straighten triangles only the avatar folds in the built-in walk
@@ -49,7 +53,11 @@ struct PostReport {
   std::size_t verticesStraddled = 0;    // scan vertices offset so their triangles straddle the scan
   double straddleMeanOffset = 0;        // their mean offset along the normal (m; positive = outwards)
   std::size_t shoulderVerticesMoved = 0;
-  double shoulderMaxMove = 0;           // m
+  double shoulderMaxMove = 0;                                          // m
+  double crotchScanHeight = std::numeric_limits<double>::quiet_NaN();  // the scan's crotch (m; NaN: none)
+  double crotchAboveScanBefore = std::numeric_limits<double>::quiet_NaN();  // avatar's crotch above it (m)
+  double crotchAboveScanAfter = std::numeric_limits<double>::quiet_NaN();
+  std::size_t crotchVerticesMoved = 0;
   std::size_t floorVerticesLifted = 0;  // vertices that were below the floor, now on it
   double floorMaxLift = 0;              // deepest of them (m)
   struct JointMove {

@@ -35,6 +35,15 @@ void straddleScan(const body::GenericBody& generic, const refine::ScanIndex& sca
                   const std::vector<avatar::Provenance>& provenance, std::vector<Vec3>& positions,
                   PostReport& report);
 
+// The crotch onto the scan's (fitting/post/crotch.cpp): where the avatar's saddle between the thighs
+// (measure::crotchSaddle, searched from the capture hip joints' midpoint) lies above the scan's (the same
+// search by rays cast up through the scan) by 1 mm to options.crotchMaxLowering, the skin around it (3 cm
+// across, 4.5 cm along the body, up to 3 cm above it; none below it) is lowered by that gap, faded; three
+// passes. Heights and the gaps before and after in the report.
+void crotchOntoScan(const body::GenericBody& generic, const refine::ScanIndex& scan,
+                    const PostOptions& options, const avatar::FittedBody& fitted,
+                    std::vector<Vec3>& positions, PostReport& report);
+
 // Hermite spline over each shoulder top (mid-shoulder -> end-shoulder, tangent towards the second contour
 // of the upper arm); vertices farther than the tolerance from it move onto it, except those projection landed
 // on the scan (provenance scan: the range surface is the visitor's, the spline only stands in for it).

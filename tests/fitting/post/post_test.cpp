@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "fitting/hanim/hanim.h"
+#include "fitting/measure/measure.h"
 #include "fitting/post/post.h"
 
 namespace station::post {
@@ -259,6 +260,56 @@ TEST(Post, ShoulderSplineLeavesScanSkinOnTheScan) {
     } else {
       EXPECT_GT(report->shoulderVerticesMoved, 0u);
       EXPECT_GT(moved, 0.01);
+    }
+  }
+}
+
+// The crotch onto the scan's: the generic body's midline has two vertices 8-9 cm apart under the trunk, so
+// projection cannot make its saddle dip to the visitor's (the MakeHuman averages' crotch stood 4-7 mm above
+// the scan's, the inseam that long). A scan whose crotch lies 6 mm below the avatar's: the skin around the
+// avatar's saddle comes down onto the scan's (within 1 mm, measured by the tape-measure definition); a scan
+// whose crotch lies higher, or 6 cm lower (a hole's far side, not a crotch), moves nothing.
+TEST(Post, TheCrotchComesDownOntoTheScans) {
+  const Mesh& skin = generic().skin;
+  const auto centres = avatar::captureJointCentres(avatar::genericFitted(generic()));
+  ASSERT_TRUE(centres);
+  const Vec3 mid = 0.5 * ((*centres)[joint("l_hip")] + (*centres)[joint("r_hip")]);
+  const double minHeight = 0.3 * mid.y();
+  auto own = measure::crotchSaddle(skin, mid.x(), mid.z(), minHeight);
+  ASSERT_TRUE(own) << own.error().toString();
+  PostOptions only;
+  only.reorderContours = only.projectContours = only.straddleScan = only.shoulderSpline = false;
+  only.correctJoints = only.floorContact = only.untangleRest = only.untangleMotion = false;
+  for (const double shift : {-0.006, 0.006, -0.06}) {
+    Mesh scan = skin;
+    scan.triangles = skin.triangles;
+    for (Vec3& p : scan.positions) {
+      const double above = p.y() - own->height;
+      if (above < -0.01 || above > 0.06) continue;
+      const double w = std::max(0.0, 1 - std::abs(p.x() - own->x) / 0.05) *
+                       std::max(0.0, 1 - std::abs(p.z() - own->z) / 0.09) *
+                       std::max(0.0, 1 - std::max(0.0, above) / 0.06);
+      p.y() += shift * w;
+    }
+    auto target = measure::crotchSaddle(scan, mid.x(), mid.z(), minHeight);
+    ASSERT_TRUE(target) << target.error().toString();
+    avatar::FittedBody fitted = avatar::genericFitted(generic());
+    auto index = refine::buildScanIndex(scan, {});
+    ASSERT_TRUE(index) << index.error().toString();
+    auto report = postProcess(generic(), &*index, only, fitted);
+    ASSERT_TRUE(report) << report.error().toString();
+    auto after = avatar::captureMesh(generic(), fitted);
+    ASSERT_TRUE(after);
+    auto crotch = measure::crotchSaddle(*after, mid.x(), mid.z(), minHeight);
+    ASSERT_TRUE(crotch) << crotch.error().toString();
+    if (shift == -0.006) {
+      EXPECT_GT(report->crotchAboveScanBefore, 0.004);
+      EXPECT_GT(report->crotchVerticesMoved, 0u);
+      EXPECT_LT(std::abs(crotch->height - target->height), 0.001)
+          << "avatar " << crotch->height << " m, scan " << target->height << " m";
+    } else {
+      EXPECT_EQ(report->crotchVerticesMoved, 0u) << shift;
+      EXPECT_NEAR(crotch->height, own->height, 1e-9) << shift;
     }
   }
 }
