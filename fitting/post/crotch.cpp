@@ -51,10 +51,22 @@ void crotchOntoScan(const body::GenericBody& generic, const refine::ScanIndex& s
   auto target = measure::crotchSaddle(scanLowest, mid.x(), mid.z());
   if (!target) return;  // no crotch in the scan (a hole all through): the refined shape stays
   report.crotchScanHeight = target->height;
+  // The skin's saddle, searched on the triangles that can hold it (under the hip joints, within 5 cm of
+  // their midpoint across: the whole skin made the search 15 ms of post's 60 on a 500k-triangle scan).
   Mesh skin;
-  skin.triangles = generic.skin.triangles;
-  for (int pass = 0; pass < kPasses; ++pass) {
+  auto cropSkin = [&] {
     skin.positions = positions;
+    skin.triangles.clear();
+    for (const Tri& t : generic.skin.triangles) {
+      const Vec3 &a = positions[t[0]], &b = positions[t[1]], &c = positions[t[2]];
+      if (std::min({a.y(), b.y(), c.y()}) > mid.y() || std::min({a.x(), b.x(), c.x()}) > mid.x() + 0.05 ||
+          std::max({a.x(), b.x(), c.x()}) < mid.x() - 0.05)
+        continue;
+      skin.triangles.push_back(t);
+    }
+  };
+  for (int pass = 0; pass < kPasses; ++pass) {
+    cropSkin();
     auto saddle = measure::crotchSaddle(skin, mid.x(), mid.z(), minHeight);
     if (!saddle) return;
     const double gap = saddle->height - target->height;
@@ -74,7 +86,7 @@ void crotchOntoScan(const body::GenericBody& generic, const refine::ScanIndex& s
       if (pass == 0) ++report.crotchVerticesMoved;
     }
   }
-  skin.positions = positions;
+  cropSkin();
   if (auto saddle = measure::crotchSaddle(skin, mid.x(), mid.z(), minHeight))
     report.crotchAboveScanAfter = saddle->height - target->height;
 }
