@@ -65,8 +65,6 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
   if (scan != nullptr && options.straddleScan)
     detail::straddleScan(generic, *scan, options, fitted.provenance, capture, report);
   if (options.shoulderSpline) detail::shoulderSpline(generic, options, fitted.provenance, capture, report);
-  if (scan != nullptr && options.crotchContact)
-    detail::crotchOntoScan(generic, *scan, options, fitted, capture, report);
   if (options.floorContact) detail::liftOntoFloor(options, capture, report);
   // No step may fold the skin: where a triangle (in the default pose) turned against the generic body's
   // orientation while it did not before post-processing, its corners and their neighbours go back where
@@ -122,6 +120,27 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
   // stage (photo-cloning, refinement, the joint moves above) turned it.
   if (options.untangleRest) detail::untangleRest(generic, fitted.restPositions, report);
   if (options.untangleMotion) STATION_TRY(detail::untangleInMotion(generic, fitted, report));
+  // The crotch after the untangling, which smooths it up again (female_average: +3.2 mm after the lowering);
+  // kept only if no default-pose triangle turns over for it.
+  if (scan != nullptr && options.crotchContact) {
+    STATION_ASSIGN_OR_RETURN(std::vector<Vec3> lowered, avatar::capturePositions(generic, fitted));
+    detail::crotchOntoScan(generic, *scan, options, fitted, lowered, report);
+    if (report.crotchVerticesMoved > 0) {
+      STATION_ASSIGN_OR_RETURN(std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, lowered));
+      const auto turned = [&](const std::vector<Vec3>& r) {
+        const std::vector<std::uint8_t> t =
+            turnedTriangles(generic.skin.triangles, generic.skin.positions, r);
+        return std::count(t.begin(), t.end(), std::uint8_t{1});
+      };
+      if (turned(rest) <= turned(fitted.restPositions)) {
+        fitted.restPositions = std::move(rest);
+      } else {
+        report.crotchAboveScanAfter = report.crotchAboveScanBefore;
+        report.crotchVerticesMoved = 0;
+        report.warnings.push_back("the crotch was not lowered onto the scan's: it would turn skin over");
+      }
+    }
+  }
   STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> after, avatar::capturePositions(generic, fitted));
   report.seamGapMax = std::max(seamGap(generic, after, &report.seamMismatches),
                                seamGap(generic, fitted.restPositions, nullptr));
