@@ -197,21 +197,26 @@ TEST(Post, SharedScanIndexGivesTheSameResult) {
   EXPECT_FALSE(postProcess(generic(), &*index, PostOptions{}, b));
 }
 
-TEST(Post, ShoulderSplineRepairsADent) {
-  avatar::FittedBody fitted = avatar::genericFitted(generic());
+// Dents (25 mm inwards) the middle of the yoke columns that start on the left arm's boundary contour (the
+// shoulder top) of the fitted body's rest skin; returns the dented vertices.
+std::vector<std::uint32_t> dentShoulderTop(avatar::FittedBody& fitted) {
   const body::SkinSegment& yoke = generic().segments[*hanim::segmentIndex("t1")];
   const std::vector<std::uint32_t>& armRing =
       generic().segments[*hanim::segmentIndex("l_upperarm")].contours[0];
   const std::vector<std::uint32_t>& middle = yoke.contours[yoke.contours.size() / 2];
   const std::vector<Vec3f> normals = computeVertexNormals(generic().skin);
-  // Dent (25 mm inwards) the middle of the yoke columns that start on the left arm's boundary contour (the
-  // shoulder top).
   std::vector<std::uint32_t> dented;
   for (std::size_t k = 0; k < middle.size(); ++k) {
     if (std::find(armRing.begin(), armRing.end(), yoke.contours[0][k]) == armRing.end()) continue;
     fitted.restPositions[middle[k]] -= 0.025 * normals[middle[k]].cast<double>();
     dented.push_back(middle[k]);
   }
+  return dented;
+}
+
+TEST(Post, ShoulderSplineRepairsADent) {
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  const std::vector<std::uint32_t> dented = dentShoulderTop(fitted);
   ASSERT_FALSE(dented.empty());
   PostOptions options;
   options.correctJoints = false;
@@ -231,17 +236,7 @@ TEST(Post, ShoulderSplineRepairsADent) {
 // "Session 13"). The same dent as above: with provenance scan nothing moves; photo-set, it is repaired.
 TEST(Post, ShoulderSplineLeavesScanSkinOnTheScan) {
   avatar::FittedBody fitted = avatar::genericFitted(generic());
-  const body::SkinSegment& yoke = generic().segments[*hanim::segmentIndex("t1")];
-  const std::vector<std::uint32_t>& armRing =
-      generic().segments[*hanim::segmentIndex("l_upperarm")].contours[0];
-  const std::vector<std::uint32_t>& middle = yoke.contours[yoke.contours.size() / 2];
-  const std::vector<Vec3f> normals = computeVertexNormals(generic().skin);
-  std::vector<std::uint32_t> dented;
-  for (std::size_t k = 0; k < middle.size(); ++k) {
-    if (std::find(armRing.begin(), armRing.end(), yoke.contours[0][k]) == armRing.end()) continue;
-    fitted.restPositions[middle[k]] -= 0.025 * normals[middle[k]].cast<double>();
-    dented.push_back(middle[k]);
-  }
+  const std::vector<std::uint32_t> dented = dentShoulderTop(fitted);
   ASSERT_FALSE(dented.empty());
   PostOptions options;
   options.correctJoints = false;
