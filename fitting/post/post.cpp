@@ -126,14 +126,15 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
     STATION_ASSIGN_OR_RETURN(std::vector<Vec3> lowered, avatar::capturePositions(generic, fitted));
     detail::crotchOntoScan(generic, *scan, options, fitted, lowered, report);
     if (report.crotchVerticesMoved > 0) {
-      STATION_ASSIGN_OR_RETURN(std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, lowered));
+      STATION_ASSIGN_OR_RETURN(std::vector<Vec3> loweredRest,
+                               avatar::restFromCapture(generic, fitted, lowered));
       const auto turned = [&](const std::vector<Vec3>& r) {
         const std::vector<std::uint8_t> t =
             turnedTriangles(generic.skin.triangles, generic.skin.positions, r);
         return std::count(t.begin(), t.end(), std::uint8_t{1});
       };
-      if (turned(rest) <= turned(fitted.restPositions)) {
-        fitted.restPositions = std::move(rest);
+      if (turned(loweredRest) <= turned(fitted.restPositions)) {
+        fitted.restPositions = std::move(loweredRest);
       } else {
         report.crotchAboveScanAfter = report.crotchAboveScanBefore;
         report.crotchVerticesMoved = 0;
