@@ -72,9 +72,11 @@ void crotchOntoScan(const body::GenericBody& generic, const refine::ScanIndex& s
     const double gap = saddle->height - target->height;
     if (pass == 0) report.crotchAboveScanBefore = gap;
     report.crotchAboveScanAfter = gap;
-    // Only lowered, and only by what the scan's crotch can be trusted for (a saddle found on a hole's far
-    // side, inside the body, is not the visitor's crotch).
-    if (gap < kMinGap || gap > options.crotchMaxLowering) return;
+    // Only by what the scan's crotch can be trusted for: a saddle found through a hole, on its far side
+    // inside the body, is not the visitor's crotch (it lies centimetres up).
+    const bool lower = gap >= kMinGap && gap <= options.crotchMaxLowering;
+    const bool raise = gap <= -kMinGap && -gap <= options.crotchMaxRaising;
+    if (!lower && !raise) return;
     for (std::size_t v = 0; v < positions.size(); ++v) {
       Vec3& p = positions[v];
       const double above = p.y() - saddle->height;

@@ -262,8 +262,9 @@ TEST(Post, ShoulderSplineLeavesScanSkinOnTheScan) {
 // The crotch onto the scan's: the generic body's midline has two vertices 8-9 cm apart under the trunk, so
 // projection cannot make its saddle dip to the visitor's (the MakeHuman averages' crotch stood 4-7 mm above
 // the scan's, the inseam that long). A scan whose crotch lies 6 mm below the avatar's: the skin around the
-// avatar's saddle comes down onto the scan's (within 1 mm, measured by the tape-measure definition); a scan
-// whose crotch lies higher, or 6 cm lower (a hole's far side, not a crotch), moves nothing.
+// avatar's saddle comes down onto the scan's (within 1 mm, measured by the tape-measure definition); 6 mm
+// above it (skin refinement left sagging: MakeHuman base leaning, 8 mm): it comes up onto it; 6 cm lower or 3
+// cm higher (a saddle found through a hole, not a crotch): nothing moves.
 TEST(Post, TheCrotchComesDownOntoTheScans) {
   const Mesh& skin = generic().skin;
   const auto centres = avatar::captureJointCentres(avatar::genericFitted(generic()));
@@ -275,7 +276,7 @@ TEST(Post, TheCrotchComesDownOntoTheScans) {
   PostOptions only;
   only.reorderContours = only.projectContours = only.straddleScan = only.shoulderSpline = false;
   only.correctJoints = only.floorContact = only.untangleRest = only.untangleMotion = false;
-  for (const double shift : {-0.006, 0.006, -0.06}) {
+  for (const double shift : {-0.006, 0.006, -0.06, 0.03}) {
     Mesh scan = skin;
     scan.triangles = skin.triangles;
     for (Vec3& p : scan.positions) {
@@ -297,11 +298,11 @@ TEST(Post, TheCrotchComesDownOntoTheScans) {
     ASSERT_TRUE(after);
     auto crotch = measure::crotchSaddle(*after, mid.x(), mid.z(), minHeight);
     ASSERT_TRUE(crotch) << crotch.error().toString();
-    if (shift == -0.006) {
-      EXPECT_GT(report->crotchAboveScanBefore, 0.004);
-      EXPECT_GT(report->crotchVerticesMoved, 0u);
+    if (std::abs(shift) < 0.01) {
+      EXPECT_GT(std::abs(report->crotchAboveScanBefore), 0.004) << shift;
+      EXPECT_GT(report->crotchVerticesMoved, 0u) << shift;
       EXPECT_LT(std::abs(crotch->height - target->height), 0.001)
-          << "avatar " << crotch->height << " m, scan " << target->height << " m";
+          << shift << ": avatar " << crotch->height << " m, scan " << target->height << " m";
     } else {
       EXPECT_EQ(report->crotchVerticesMoved, 0u) << shift;
       EXPECT_NEAR(crotch->height, own->height, 1e-9) << shift;
