@@ -3,8 +3,8 @@
 // the generic orientation, contours projected onto their plane and re-projected onto the scan, the
 // shoulder rebuilt with a Hermite spline where projection went wrong, and the elbow and knee joint centres
 // moved to the centre of their contour with P' = P M M'^-1 so the skin does not move. The visitor stands
-// on the floor: skin that sank below it (unseen soles) is lifted onto it; the crotch comes down onto the
-// scan's where the skin's sparse midline could not.
+// on the floor: skin that sank below it (unseen soles) is lifted onto it; the crotch goes onto the scan's
+// (down or up) where the skin's sparse midline could not follow it.
 
 #include <cstddef>
 #include <limits>
