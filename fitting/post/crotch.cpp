@@ -3,7 +3,8 @@
 // projection lands the back one at the rim of the scan's crotch hole, and the skin between them cannot dip to
 // the visitor's crotch (the avatar's saddle stood 4-7 mm above the scan's on the MakeHuman averages, the
 // inseam that much long). The scan's own saddle, found by the tape-measure definition with rays cast up
-// through the scan, is where the crotch is; the skin around the avatar's saddle is lowered onto it.
+// through the scan, is where the crotch is; the skin around the avatar's saddle is moved onto it (down, or up
+// where refinement left it sagging below the scan's).
 #include <algorithm>
 #include <cmath>
 
@@ -14,7 +15,7 @@
 namespace station::post::detail {
 namespace {
 
-constexpr double kAcross = 0.03;   // the lowering fades to none this far across the body from the saddle (m)
+constexpr double kAcross = 0.03;   // the move fades to none this far across the body from the saddle (m)
 constexpr double kAlong = 0.045;   // ... this far along the body (z) ...
 constexpr double kAbove = 0.03;    // ... and this far above it (m); skin below the saddle (the thighs) stays
 constexpr double kBelow = 0.003;   // skin this close under the saddle still counts as the saddle's

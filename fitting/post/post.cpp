@@ -120,25 +120,24 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
   // stage (photo-cloning, refinement, the joint moves above) turned it.
   if (options.untangleRest) detail::untangleRest(generic, fitted.restPositions, report);
   if (options.untangleMotion) STATION_TRY(detail::untangleInMotion(generic, fitted, report));
-  // The crotch after the untangling, which smooths it up again (female_average: +3.2 mm after the lowering);
+  // The crotch after the untangling, which smoothed it up again when it ran before (female_average +3.2 mm);
   // kept only if no default-pose triangle turns over for it.
   if (scan != nullptr && options.crotchContact) {
-    STATION_ASSIGN_OR_RETURN(std::vector<Vec3> lowered, avatar::capturePositions(generic, fitted));
-    detail::crotchOntoScan(generic, *scan, options, fitted, lowered, report);
+    STATION_ASSIGN_OR_RETURN(std::vector<Vec3> moved, avatar::capturePositions(generic, fitted));
+    detail::crotchOntoScan(generic, *scan, options, fitted, moved, report);
     if (report.crotchVerticesMoved > 0) {
-      STATION_ASSIGN_OR_RETURN(std::vector<Vec3> loweredRest,
-                               avatar::restFromCapture(generic, fitted, lowered));
+      STATION_ASSIGN_OR_RETURN(std::vector<Vec3> movedRest, avatar::restFromCapture(generic, fitted, moved));
       const auto turned = [&](const std::vector<Vec3>& r) {
         const std::vector<std::uint8_t> t =
             turnedTriangles(generic.skin.triangles, generic.skin.positions, r);
         return std::count(t.begin(), t.end(), std::uint8_t{1});
       };
-      if (turned(loweredRest) <= turned(fitted.restPositions)) {
-        fitted.restPositions = std::move(loweredRest);
+      if (turned(movedRest) <= turned(fitted.restPositions)) {
+        fitted.restPositions = std::move(movedRest);
       } else {
         report.crotchAboveScanAfter = report.crotchAboveScanBefore;
         report.crotchVerticesMoved = 0;
-        report.warnings.push_back("the crotch was not lowered onto the scan's: it would turn skin over");
+        report.warnings.push_back("the crotch was not moved onto the scan's: it would turn skin over");
       }
     }
   }

@@ -32,8 +32,8 @@ struct PostOptions {
   double shoulderTolerance = 0.012;   // shoulder vertices farther than this from the spline move onto it (m)
   bool correctJoints = true;          // elbows and knees to the centre of their contour
   bool floorContact = true;           // no skin below the floor: soles that sank under it are lifted onto it
-  bool crotchContact = true;          // the avatar's crotch (saddle between the thighs) down onto the scan's
-  double crotchMaxLowering = 0.02;    // ... when it stands at most this far above it (m)
+  bool crotchContact = true;          // the avatar's crotch (saddle between the thighs) onto the scan's
+  double crotchMaxLowering = 0.02;    // ... down when it stands at most this far above it (m)
   double crotchMaxRaising = 0.012;    // ... or up onto it from at most this far below (m)
   double floorHeight = 0;             // the standing surface's height in the capture (world) frame (m)
   bool untangleRest = true;           // straighten default-pose triangles turned over against the generic's

@@ -38,10 +38,9 @@ void straddleScan(const body::GenericBody& generic, const refine::ScanIndex& sca
 // The crotch onto the scan's (fitting/post/crotch.cpp): where the avatar's saddle between the thighs
 // (measure::crotchSaddle, searched from the capture hip joints' midpoint) lies above the scan's (the same
 // search by rays cast up through the scan) by 1 mm to options.crotchMaxLowering, or below it by 1 mm to
-// options.crotchMaxRaising, the skin around it (3 cm
-// across, 4.5 cm along the body, up to 3 cm above it; none below it) moves by that gap, faded; three
-// passes. postProcess runs it last, after the untangling, and keeps it only if no default-pose triangle turns
-// over. Heights and the gaps before and after in the report.
+// options.crotchMaxRaising, the skin around it (3 cm across, 4.5 cm along the body, up to 3 cm above it; none
+// below it) moves by that gap, faded; three passes. postProcess runs it last, after the untangling, and keeps
+// it only if no default-pose triangle turns over. Heights and the gaps before and after in the report.
 void crotchOntoScan(const body::GenericBody& generic, const refine::ScanIndex& scan,
                     const PostOptions& options, const avatar::FittedBody& fitted,
                     std::vector<Vec3>& positions, PostReport& report);

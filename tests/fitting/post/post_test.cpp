@@ -265,7 +265,7 @@ TEST(Post, ShoulderSplineLeavesScanSkinOnTheScan) {
 // avatar's saddle comes down onto the scan's (within 1 mm, measured by the tape-measure definition); 6 mm
 // above it (skin refinement left sagging: MakeHuman base leaning, 8 mm): it comes up onto it; 6 cm lower or 3
 // cm higher (a saddle found through a hole, not a crotch): nothing moves.
-TEST(Post, TheCrotchComesDownOntoTheScans) {
+TEST(Post, TheCrotchGoesOntoTheScans) {
   const Mesh& skin = generic().skin;
   const auto centres = avatar::captureJointCentres(avatar::genericFitted(generic()));
   ASSERT_TRUE(centres);
@@ -278,7 +278,6 @@ TEST(Post, TheCrotchComesDownOntoTheScans) {
   only.correctJoints = only.floorContact = only.untangleRest = only.untangleMotion = false;
   for (const double shift : {-0.006, 0.006, -0.06, 0.03}) {
     Mesh scan = skin;
-    scan.triangles = skin.triangles;
     for (Vec3& p : scan.positions) {
       const double above = p.y() - own->height;
       if (above < -0.01 || above > 0.06) continue;
