@@ -11,7 +11,7 @@ station_library(NAME cli
           report.cpp viewer.cpp motion_source.cpp session_command.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp
   PUBLIC_DEPS station::core station::meshio station::body station::animation station::export station::render
-              station::sim station::store station::capture station::fusion station::scan_import station::avatar
+              station::sim station::store station::capture station::fusion station::scan_import station::scan_views station::avatar
               station::photo station::refine station::post station::measure station::drivers_record
               nlohmann_json::nlohmann_json
   PRIVATE_DEPS CLI11::CLI11)

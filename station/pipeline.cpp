@@ -58,6 +58,7 @@ Result<SessionRun> runStages(SessionStore& store, const std::string& id, const S
     if (stage.during != state) STATION_TRY(store.setState(id, stage.during));
     progress.event({"stage-start", stage.name, "", 0, 0, ""});
     const auto start = std::chrono::steady_clock::now();
+    const std::size_t warnedBefore = run.warnings.size();
     auto summary = stage.run(context);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!summary) {
@@ -65,6 +66,16 @@ Result<SessionRun> runStages(SessionStore& store, const std::string& id, const S
       progress.event({"error", stage.name, "", 0, 0, e.toString()});
       if (e.code() != ErrorCode::kCancelled) (void)store.fail(id, e.toString());
       return e;
+    }
+    // What the stage warned about goes into its summary (the report lists it), unless it wrote its own list.
+    if (!summary->contains("warnings")) {
+      const std::string prefix = std::string(stage.name) + ": ";
+      json issued = json::array();
+      for (std::size_t w = warnedBefore; w < run.warnings.size(); ++w) {
+        const std::string& text = run.warnings[w];
+        issued.push_back(text.rfind(prefix, 0) == 0 ? text.substr(prefix.size()) : text);
+      }
+      (*summary)["warnings"] = issued;
     }
     const std::int64_t rss = acquisition::peakRssBytes();
     (*summary)["seconds"] = seconds;

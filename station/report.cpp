@@ -253,7 +253,8 @@ Result<json> buildReportJson(const StageContext& context, const json& files, con
     if (s->contains("warnings"))
       for (const json& w : (*s)["warnings"])
         warnings.push_back(w);
-  if (fit.contains("photo") && fit["photo"].contains("warnings"))
+  // Sessions fitted before the fit stage kept its warnings (photo-cloning's among them) had only these.
+  if (!fit.contains("warnings") && fit.contains("photo") && fit["photo"].contains("warnings"))
     for (const json& w : fit["photo"]["warnings"])
       warnings.push_back(w);
   if (animation.is_object() && animation.contains("warning"))

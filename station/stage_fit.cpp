@@ -1,5 +1,6 @@
-// The fit stage: photo-cloning from the stored photos (an operator's edited features.json wins), then
-// refinement onto scan.ply when there is one and fitting.refine.enabled, post-processing and measurements.
+// The fit stage: photo-cloning from the stored photos (an operator's edited features.json wins; with no
+// working camera, from views rendered of scan.ply), then refinement onto scan.ply when there is one and
+// fitting.refine.enabled, post-processing and measurements.
 // Writes body/fit.json, body/features.json, body/avatar.png, body/avatar_photo.ply, body/avatar_capture.ply.
 #include <array>
 #include <map>
@@ -8,6 +9,7 @@
 #include <tuple>
 
 #include "acquisition/fusion/fusion.h"
+#include "acquisition/import/scan_views.h"
 #include "acquisition/store/raw_store.h"
 #include "core/fs.h"
 #include "core/meshio/mesh_io.h"
@@ -53,10 +55,21 @@ Result<std::vector<photo::PhotoView>> photoViews(const StageContext& context) {
     STATION_TRY(writePng(context.layout.photos() / (d.info.id + ".png"), v.image));
     views.push_back(std::move(v));
   }
-  if (views.empty()) {
-    return Error(ErrorCode::kInvalidArgument,
-                 "no working camera: photo-cloning needs at least a front and a side photo (see the capture "
-                 "stage's warnings in the report)");
+  return views;
+}
+
+// Stand-in photos rendered of the scan, for a session with a scan and no working camera.
+Result<std::vector<photo::PhotoView>> scanViews(const StageContext& context, const acquisition::Scan& scan) {
+  STATION_ASSIGN_OR_RETURN(std::vector<acquisition::ScanView> rendered, acquisition::renderScanViews(scan.mesh));
+  std::vector<photo::PhotoView> views;
+  for (acquisition::ScanView& r : rendered) {
+    photo::PhotoView v;
+    v.name = r.name;
+    v.image = std::move(r.image);
+    v.plate = std::move(r.plate);
+    v.camera = r.camera;
+    STATION_TRY(writePng(context.layout.photos() / ("scan_" + r.name + ".png"), v.image));
+    views.push_back(std::move(v));
   }
   return views;
 }
@@ -214,12 +227,28 @@ Result<json> runFitStage(const StageContext& context) {
   const body::GenericBody& generic = body::buildGenericBody();
   json summary;
 
-  // 1. Photo-cloning.
-  STATION_ASSIGN_OR_RETURN(const std::vector<photo::PhotoView> views, photoViews(context));
+  // 1. Photo-cloning: from the photos, or from views of the scan when no camera gave one.
+  STATION_ASSIGN_OR_RETURN(std::vector<photo::PhotoView> views, photoViews(context));
   STATION_ASSIGN_OR_RETURN(photo::PhotoOptions photoOptions, photo::photoOptionsFromConfig(config));
   STATION_ASSIGN_OR_RETURN(const refine::RefineOptions refineOptions,
                            refine::refineOptionsFromConfig(config));
-  const bool refining = refineOptions.enabled && fs::exists(context.layout.scan());
+  const bool haveScan = fs::exists(context.layout.scan());
+  const bool refining = refineOptions.enabled && haveScan;
+  std::optional<acquisition::Scan> scan;
+  const bool fromScanViews = views.empty() && haveScan;
+  if (views.empty() && !haveScan) {
+    return Error(ErrorCode::kInvalidArgument,
+                 "no working camera and no scan: photo-cloning needs at least a front and a side photo (see the "
+                 "capture stage's warnings in the report)");
+  }
+  if (fromScanViews) {
+    STATION_ASSIGN_OR_RETURN(scan, acquisition::readScan(context.layout.scan()));
+    STATION_ASSIGN_OR_RETURN(views, scanViews(context, *scan));
+    context.warn("fit",
+                 "no working camera: the photo shape comes from views rendered of the scan (photos/scan_*.png), "
+                 "so the avatar's texture is the scan's colour, not the visitor's; connect the cameras for "
+                 "photos");
+  }
   // The wrist turn serves photo-only sessions: where a scan follows, refinement fits the hands to it from the
   // straight generic hand better than from a turned one (whole chain: avatar -> truth mean +0.2..+1.1 mm on
   // four of six bodies with the turn).
@@ -250,6 +279,7 @@ Result<json> runFitStage(const StageContext& context) {
     silhouettes.push_back(
         {{"view", s.view}, {"confidence", s.confidence}, {"area_fraction", s.areaFraction}});
   summary["photo"] = {{"views", views.size()},
+                      {"source", fromScanViews ? "scan" : "cameras"},
                       {"silhouettes", silhouettes},
                       {"operator_points", edited.has_value()},
                       {"ms", clone.timings.total},
@@ -257,10 +287,11 @@ Result<json> runFitStage(const StageContext& context) {
   avatar::FittedBody fitted = std::move(clone.body);
 
   // 2. Refinement onto the scan, 3. post-processing.
-  std::optional<acquisition::Scan> scan;
   std::optional<refine::ScanIndex> scanIndex;  // one acceleration structure for refinement and post
   if (refining) {
-    STATION_ASSIGN_OR_RETURN(scan, acquisition::readScan(context.layout.scan()));
+    if (!scan) {
+      STATION_ASSIGN_OR_RETURN(scan, acquisition::readScan(context.layout.scan()));
+    }
     context.progress.event({"progress", "fit", "", 1, 4, "refining onto the scan"});
     STATION_ASSIGN_OR_RETURN(scanIndex, refine::buildScanIndex(scan->mesh, scan->confidence));
     STATION_ASSIGN_OR_RETURN(const refine::RefineReport refined,
@@ -275,6 +306,8 @@ Result<json> runFitStage(const StageContext& context) {
   context.progress.event({"progress", "fit", "", 2, 4, "post-processing"});
   STATION_ASSIGN_OR_RETURN(const post::PostReport postReport,
                            post::postProcess(generic, scanIndex ? &*scanIndex : nullptr, {}, fitted));
+  for (const std::string& w : postReport.warnings)
+    context.warn("fit", w);
   summary["post"] = parse(post::postReportJson(postReport));
 
   // 4. Measurements.
@@ -306,7 +339,7 @@ Result<json> runFitStage(const StageContext& context) {
   summary["provenance"] = shares;
   STATION_ASSIGN_OR_RETURN(const json truth, truthScore(context, captured, fitted, measurements));
   if (!truth.is_null()) summary["truth"] = truth;
-  summary["message"] = std::string("avatar fitted") + (scan ? " to the scan" : " from the photos only");
+  summary["message"] = std::string("avatar fitted") + (refining ? " to the scan" : fromScanViews ? " from views of the scan" : " from the photos only");
   return summary;
 }
 

@@ -235,7 +235,9 @@ struct SessionReport {
   json report;
   std::string error;
 };
-SessionReport runSmallSession(const fs::path& sessions, const std::vector<std::string>& extra) {
+// config: a session config file; empty = the embedded demo.
+SessionReport runSmallSession(const fs::path& sessions, const std::vector<std::string>& extra,
+                              const std::string& config = "") {
   std::vector<std::string> args = {"run",
                                    "--sessions",
                                    sessions.string(),
@@ -249,6 +251,7 @@ SessionReport runSmallSession(const fs::path& sessions, const std::vector<std::s
                                    "report.render_height=240",
                                    "--set",
                                    "export.check_motion=false"};
+  if (!config.empty()) args.insert(args.begin() + 1, config);
   args.insert(args.end(), extra.begin(), extra.end());
   CliRun result = run(args);
   if (result.code != kExitOk) return {json(), "station run failed: " + result.err};
@@ -295,6 +298,31 @@ TEST(StationSession, MakeHumanNeckBaseLandsOnTheScan) {
   EXPECT_LT(truth["avatar_to_truth_by_part"]["neck"]["p95_mm"].get<double>(), 3.0) << truth.dump();
   EXPECT_LT(std::abs(truth["measurements"]["neck_girth"]["error_mm"].get<double>()), 5.0) << truth.dump();
   EXPECT_EQ(report["fit"]["post"]["rest_folds"]["after"].get<int>(), 0) << report["fit"]["post"].dump();
+  fs::remove_all(sessions);
+}
+
+// A third-party scan file and no camera at all (tests/data/station/scan-only.yaml): photo-cloning works from
+// views rendered of the scan, and the avatar fits it as a booth session's does. Before session 14 the fit
+// stage stopped with "no working camera", and the only fit of such a scan started from the generic body in
+// its default pose: avatar -> scan mean 12.9 mm, p95 111 mm (MakeHuman male_average).
+TEST(StationSession, AScanWithoutPhotosIsFittedFromViewsOfTheScan) {
+  STATION_REQUIRE_SHARED(body, "bodies/makehuman/mh_male_average.obj");
+  const fs::path sessions = freshDir("scan_only");
+  const SessionReport session = runSmallSession(
+      sessions, {"--set", "scan_import.path=" + body.string(), "--set", "sim.body.path=" + body.string()},
+      std::string(STATION_SOURCE_DIR) + "/tests/data/station/scan-only.yaml");
+  ASSERT_TRUE(session.error.empty()) << session.error;
+  const json& fit = session.report["fit"];
+  EXPECT_EQ(fit["photo"]["source"], "scan") << fit["photo"].dump();
+  EXPECT_EQ(fit["photo"]["views"].get<int>(), 6) << fit["photo"].dump();
+  bool warned = false;
+  for (const json& w : session.report["warnings"])
+    warned = warned || w.dump().find("views rendered of the scan") != std::string::npos;
+  EXPECT_TRUE(warned) << session.report["warnings"].dump();
+  const json& truth = fit["truth"];
+  EXPECT_LT(truth["avatar_to_truth"]["mean_mm"].get<double>(), 1.5) << truth.dump();
+  EXPECT_LT(truth["avatar_to_truth"]["p95_mm"].get<double>(), 6.0) << truth.dump();
+  EXPECT_LT(truth["truth_to_avatar"]["area_p95_mm"].get<double>(), 8.0) << truth.dump();
   fs::remove_all(sessions);
 }
 

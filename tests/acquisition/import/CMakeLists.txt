@@ -2,3 +2,8 @@
 station_test(NAME scan_import_test LABEL acquisition
   SOURCES scan_import_test.cpp
   DEPS station::scan_import station::meshio station::sim)
+
+# Views of a scan: framing, outline, colours, refusals.
+station_test(NAME scan_views_test LABEL acquisition
+  SOURCES scan_views_test.cpp
+  DEPS station::scan_views station::sim)
