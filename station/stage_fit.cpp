@@ -60,7 +60,8 @@ Result<std::vector<photo::PhotoView>> photoViews(const StageContext& context) {
 
 // Stand-in photos rendered of the scan, for a session with a scan and no working camera.
 Result<std::vector<photo::PhotoView>> scanViews(const StageContext& context, const acquisition::Scan& scan) {
-  STATION_ASSIGN_OR_RETURN(std::vector<acquisition::ScanView> rendered, acquisition::renderScanViews(scan.mesh));
+  STATION_ASSIGN_OR_RETURN(std::vector<acquisition::ScanView> rendered,
+                           acquisition::renderScanViews(scan.mesh));
   std::vector<photo::PhotoView> views;
   for (acquisition::ScanView& r : rendered) {
     photo::PhotoView v;
@@ -237,17 +238,19 @@ Result<json> runFitStage(const StageContext& context) {
   std::optional<acquisition::Scan> scan;
   const bool fromScanViews = views.empty() && haveScan;
   if (views.empty() && !haveScan) {
-    return Error(ErrorCode::kInvalidArgument,
-                 "no working camera and no scan: photo-cloning needs at least a front and a side photo (see the "
-                 "capture stage's warnings in the report)");
+    return Error(
+        ErrorCode::kInvalidArgument,
+        "no working camera and no scan: photo-cloning needs at least a front and a side photo (see the "
+        "capture stage's warnings in the report)");
   }
   if (fromScanViews) {
     STATION_ASSIGN_OR_RETURN(scan, acquisition::readScan(context.layout.scan()));
     STATION_ASSIGN_OR_RETURN(views, scanViews(context, *scan));
-    context.warn("fit",
-                 "no working camera: the photo shape comes from views rendered of the scan (photos/scan_*.png), "
-                 "so the avatar's texture is the scan's colour, not the visitor's; connect the cameras for "
-                 "photos");
+    context.warn(
+        "fit",
+        "no working camera: the photo shape comes from views rendered of the scan (photos/scan_*.png), "
+        "so the avatar's texture is the scan's colour, not the visitor's; connect the cameras for "
+        "photos");
   }
   // The wrist turn serves photo-only sessions: where a scan follows, refinement fits the hands to it from the
   // straight generic hand better than from a turned one (whole chain: avatar -> truth mean +0.2..+1.1 mm on
@@ -278,12 +281,9 @@ Result<json> runFitStage(const StageContext& context) {
   for (const photo::ViewSilhouette& s : clone.silhouettes)
     silhouettes.push_back(
         {{"view", s.view}, {"confidence", s.confidence}, {"area_fraction", s.areaFraction}});
-  summary["photo"] = {{"views", views.size()},
-                      {"source", fromScanViews ? "scan" : "cameras"},
-                      {"silhouettes", silhouettes},
-                      {"operator_points", edited.has_value()},
-                      {"ms", clone.timings.total},
-                      {"warnings", clone.warnings}};
+  summary["photo"] = {{"views", views.size()},      {"source", fromScanViews ? "scan" : "cameras"},
+                      {"silhouettes", silhouettes}, {"operator_points", edited.has_value()},
+                      {"ms", clone.timings.total},  {"warnings", clone.warnings}};
   avatar::FittedBody fitted = std::move(clone.body);
 
   // 2. Refinement onto the scan, 3. post-processing.
@@ -339,7 +339,9 @@ Result<json> runFitStage(const StageContext& context) {
   summary["provenance"] = shares;
   STATION_ASSIGN_OR_RETURN(const json truth, truthScore(context, captured, fitted, measurements));
   if (!truth.is_null()) summary["truth"] = truth;
-  summary["message"] = std::string("avatar fitted") + (refining ? " to the scan" : fromScanViews ? " from views of the scan" : " from the photos only");
+  summary["message"] = std::string("avatar fitted") + (refining        ? " to the scan"
+                                                       : fromScanViews ? " from views of the scan"
+                                                                       : " from the photos only");
   return summary;
 }
 

@@ -10,9 +10,9 @@ namespace station::acquisition {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kBelowFloorMetres = 0.10;  // body views show this much below the lowest point
-constexpr double kAboveHeadMetres = 0.05;   // and this much above the highest
-constexpr double kFaceSpanMetres = 0.36;    // the face views' vertical field at their distance
+constexpr double kBelowFloorMetres = 0.10;    // body views show this much below the lowest point
+constexpr double kAboveHeadMetres = 0.05;     // and this much above the highest
+constexpr double kFaceSpanMetres = 0.36;      // the face views' vertical field at their distance
 constexpr double kFaceBelowTopMetres = 0.13;  // face views aim this far below the top of the head
 constexpr double kHeadDepthMetres = 0.25;     // the head: the scan's points this far below its top
 
@@ -60,8 +60,8 @@ Result<std::vector<ScanView>> renderScanViews(const Mesh& scan, const ScanViewOp
     double azimuthDeg;
     bool face;
   };
-  std::vector<Placement> placements = {{"front", 0, false}, {"left", 90, false}, {"right", -90, false},
-                                       {"back", 180, false}};
+  std::vector<Placement> placements = {
+      {"front", 0, false}, {"left", 90, false}, {"right", -90, false}, {"back", 180, false}};
   if (options.faceViews) {
     placements.push_back({"face_front", 0, true});
     placements.push_back({"face_side", 90, true});
@@ -78,8 +78,9 @@ Result<std::vector<ScanView>> renderScanViews(const Mesh& scan, const ScanViewOp
   for (const Placement& p : placements) {
     ScanView v;
     v.name = p.name;
-    v.camera = p.face ? viewCamera(options, p.azimuthDeg, options.faceDistanceMetres, kFaceSpanMetres, faceAim)
-                      : viewCamera(options, p.azimuthDeg, options.bodyDistanceMetres, span, bodyAim);
+    v.camera = p.face
+                   ? viewCamera(options, p.azimuthDeg, options.faceDistanceMetres, kFaceSpanMetres, faceAim)
+                   : viewCamera(options, p.azimuthDeg, options.bodyDistanceMetres, span, bodyAim);
     STATION_ASSIGN_OR_RETURN(v.image, renderRgb(scan, caster, v.camera, shading));
     v.plate = ImageRgb8(options.width, options.height, 3);
     for (int y = 0; y < options.height; ++y) {

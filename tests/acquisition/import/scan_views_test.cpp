@@ -66,7 +66,8 @@ TEST(ScanViews, SixViewsShowTheScanWhereTheirCamerasProjectIt) {
     EXPECT_GT(inside, 2000);
     EXPECT_EQ(outsideProjection, 0);
     if (v.name.rfind("face", 0) == 0) continue;
-    // A body view shows the whole person with a margin: the head below the top edge, the feet above the bottom.
+    // A body view shows the whole person with a margin: the head below the top edge, the feet above the
+    // bottom.
     EXPECT_GT(minV, 0.02 * o.height);
     EXPECT_LT(maxV, 0.98 * o.height);
     EXPECT_GT(minU, 0.0);
@@ -100,7 +101,8 @@ TEST(ScanViews, TheScansColoursShow) {
   int coloured = 0;
   for (int y = 0; y < front.image.height(); ++y)
     for (int x = 0; x < front.image.width(); ++x)
-      if (differs(front.image, front.plate, x, y) && front.image.at(x, y, 0) != o.defaultColour.x()) ++coloured;
+      if (differs(front.image, front.plate, x, y) && front.image.at(x, y, 0) != o.defaultColour.x())
+        ++coloured;
   EXPECT_GT(coloured, 200);
 }
 
