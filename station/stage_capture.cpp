@@ -18,10 +18,13 @@ using nlohmann::json;
 Result<json> runCaptureStage(const StageContext& context) {
   const Config& config = context.config.config;
   STATION_ASSIGN_OR_RETURN(std::unique_ptr<StationDrivers> drivers, makeStationDrivers(context.config));
-  if (config.size("capture.devices") == 0) {
+  // A scanner's file alone (scan_import.path, no device): nothing to capture; the fit stage renders views of
+  // the scan for photo-cloning.
+  const bool scanFileOnly = !config.getString("scan_import.path").empty();
+  if (config.size("capture.devices") == 0 && !scanFileOnly) {
     return Error(ErrorCode::kInvalidArgument,
                  "capture.devices is empty and there is no sim section: list the booth's devices (see "
-                 "config/README.md)");
+                 "config/README.md), or give a scanner's file as scan_import.path");
   }
   STATION_ASSIGN_OR_RETURN(DeviceSources sources, drivers->registry.makeAll(config));
   if (config.getBool("capture.record")) {
@@ -41,6 +44,11 @@ Result<json> runCaptureStage(const StageContext& context) {
     }
   }
   const acquisition::CapturePlan plan = acquisition::capturePlanFromConfig(config);
+  {
+    std::error_code ec;  // raw/ exists even when there is no device (a scanner's file alone)
+    fs::create_directories(context.layout.raw(), ec);
+    if (ec) return Error(ErrorCode::kIo, context.layout.raw().string() + ": cannot create: " + ec.message());
+  }
 
   // Devices stored completely by an earlier, interrupted run are kept as they are.
   std::vector<std::string> skip;

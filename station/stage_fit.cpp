@@ -216,7 +216,17 @@ Result<json> truthScore(const StageContext& context, const Mesh& avatar, const a
                      {"mean_mm", n ? 1000 * sum / n : 0.0},
                      {"per_joint_mm", perJoint},
                      {"offset_mm", offsets}};
-    out["measurements"] = measurementErrors(truth, avatar, truthJoints, measurements);
+    if (n > 0) {
+      out["measurements"] = measurementErrors(truth, avatar, truthJoints, measurements);
+    } else {
+      // A truth without a skeleton (a body file): its measurements are taken with the avatar's joints to aim
+      // the planes, so what is compared is the surface alone.
+      json avatarJoints = json::object();
+      for (std::size_t j = 0; j < defs.size(); ++j)
+        avatarJoints[std::string(defs[j].name)] = {centres[j].x(), centres[j].y(), centres[j].z()};
+      out["measurements"] = measurementErrors(truth, avatar, avatarJoints, measurements);
+      out["measurements_landmarks"] = "avatar";
+    }
   }
   return out;
 }
@@ -248,9 +258,9 @@ Result<json> runFitStage(const StageContext& context) {
     STATION_ASSIGN_OR_RETURN(views, scanViews(context, *scan));
     context.warn(
         "fit",
-        "no working camera: the photo shape comes from views rendered of the scan (photos/scan_*.png), "
-        "so the avatar's texture is the scan's colour, not the visitor's; connect the cameras for "
-        "photos");
+        "no camera gave a photo: the photo shape comes from views rendered of the scan (photos/scan_*.png), "
+        "so the avatar's texture is the scan's colour; add body cameras (capture.devices) for the "
+        "visitor's photos");
   }
   // The wrist turn serves photo-only sessions: where a scan follows, refinement fits the hands to it from the
   // straight generic hand better than from a turned one (whole chain: avatar -> truth mean +0.2..+1.1 mm on

@@ -326,6 +326,28 @@ TEST(StationSession, AScanWithoutPhotosIsFittedFromViewsOfTheScan) {
   fs::remove_all(sessions);
 }
 
+// The same without a simulated booth behind it (config/scan-only.yaml: no device, no sim section), as a
+// lab with a scanner's file runs it: nothing captured, the views rendered, an avatar exported. Before
+// session 14 the capture stage refused a session with no device.
+TEST(StationSession, AScannersFileAloneNeedsNoDevice) {
+  STATION_REQUIRE_SHARED(body, "bodies/makehuman/mh_female_average.obj");
+  const fs::path sessions = freshDir("scanner_file");
+  const SessionReport session = runSmallSession(sessions, {"--set", "scan_import.path=" + body.string()},
+                                                std::string(STATION_SOURCE_DIR) + "/config/scan-only.yaml");
+  ASSERT_TRUE(session.error.empty()) << session.error;
+  EXPECT_EQ(session.report["capture"]["working_cameras"].get<int>(), 0);
+  EXPECT_EQ(session.report["fit"]["photo"]["source"], "scan");
+  // Refined onto the scan: most of the skin landed on it, close.
+  const json& refine = session.report["fit"]["refine"];
+  EXPECT_GT(refine["shares"]["scan"].get<double>(), 0.8) << refine.dump();
+  EXPECT_LT(refine["scan_distance_m"]["p95"].get<double>(), 0.004) << refine.dump();
+  EXPECT_FALSE(session.report["fit"].contains("truth"));
+  const std::string id = session.report["session"]["id"].get<std::string>();
+  EXPECT_TRUE(fs::exists(sessions / id / "photos" / "scan_front.png"));
+  EXPECT_TRUE(fs::exists(sessions / id / "body" / "avatar.x3d"));
+  fs::remove_all(sessions);
+}
+
 TEST(StationValidate, ListsEveryProblemAtOnce) {
   const fs::path dir = freshDir("validate");
   ASSERT_TRUE(writeFileAtomic(dir / "broken.yaml",
@@ -382,8 +404,8 @@ TEST(ConfigReadme, DocumentsEveryKey) {
 
 // Every example config is valid, except the lab template whose hardware drivers are not in this build.
 TEST(ConfigExamples, AreValidOrSayWhichDriverIsMissing) {
-  for (const char* name :
-       {"demo.yaml", "sim-booth.yaml", "scan-import.yaml", "replay.yaml", "sim-preview.yaml"}) {
+  for (const char* name : {"demo.yaml", "sim-booth.yaml", "scan-import.yaml", "scan-only.yaml", "replay.yaml",
+                           "sim-preview.yaml"}) {
     auto c = loadStationConfig(std::string(STATION_SOURCE_DIR) + "/config/" + name);
     EXPECT_TRUE(c) << name << ": " << c.error().toString();
   }
