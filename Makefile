@@ -9,7 +9,7 @@ FUZZ_SECONDS ?= 60
 CMAKE_COMMON := -G Ninja
 PACKAGES_FILE := .ci/debian-packages.txt
 
-.PHONY: demo test deps build release fuzz bench bench-session bench-chain bench-repeat format format-check clean
+.PHONY: demo test deps build release fuzz bench bench-session bench-chain bench-repeat bench-external format format-check clean
 
 ## demo: build the release binaries and run one whole simulated session (station run on config/demo.yaml).
 demo: release
@@ -64,6 +64,12 @@ bench-chain: release
 bench-repeat: release
 	tools/bench_repeat.py --station $(BUILD)/release/station/station --config config/demo.yaml \
 	    --out $(BUILD)/repeat_bench.json
+
+## bench-external: scans not from the simulator (the five MakeHuman OBJs, Jin) fitted as a scanner's file alone
+## (config/scan-only.yaml) and scored against the file (tools/bench_external.py), $(BUILD)/external_bench.json.
+bench-external: release
+	tools/bench_external.py --station $(BUILD)/release/station/station --config config/scan-only.yaml \
+	    --out $(BUILD)/external_bench.json
 
 ## format: apply .clang-format to every C++ file; format-check: fail if any file is not formatted.
 format:

@@ -8,8 +8,8 @@
 // from the truth joint directions. The algorithm never sees the truth; only this set-up and the evaluation
 // do.
 //
-//   bench_refine [--out DIR] [--docs DIR] [--presets a,b,..] [--poses N] [--no-timing] [--no-external]
-//                [--no-salsa]
+//   bench_refine [--out DIR] [--docs DIR] [--presets a,b,..] [--poses N] [--no-timing]
+//                [--no-salsa]   (scans not from the simulator: tools/bench_external.py)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -632,7 +632,7 @@ struct Args {
   std::vector<std::string> presets = {
       "base", "male_average", "female_average", "male_heavy_short", "female_slim_tall", "female_heavy"};
   int poses = 3;
-  bool timing = true, external = true, salsa = true;
+  bool timing = true, salsa = true;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -679,7 +679,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-timing")
       args.timing = false;
     else if (a == "--no-external")
-      args.external = false;
+      ;  // accepted for old command lines: external scans are tools/bench_external.py's (whole sessions)
     else if (a == "--no-salsa")
       args.salsa = false;
     else if (a == "--fit-head")
@@ -834,55 +834,6 @@ int main(int argc, char** argv) {
     std::printf("timing: %zu triangles, refine %.0f + post %.0f + measure %.0f = %.0f ms (%u threads)\n",
                 big.mesh.triangles.size(), refineMs, postMs, measureMs, refineMs + postMs + measureMs,
                 workerCount());
-  }
-  // Scans not from the simulator: the MakeHuman OBJ exports and the Jin humanoid, as scan files.
-  if (args.external) {
-    std::vector<std::pair<std::string, fs::path>> files;
-    for (const char* name : {"mh_male_average.obj", "mh_female_slim_tall.obj"})
-      files.push_back({name, *dataDir / "bodies/makehuman" / name});
-    files.push_back({"Jin_LOA4-V2SingleMesh.x3d", *dataDir / "hanim/Jin_LOA4-V2SingleMesh.x3d"});
-    for (const auto& [name, path] : files) {
-      auto m = readMesh(path);
-      if (!m) {
-        std::printf("%s: %s\n", name.c_str(), m.error().toString().c_str());
-        continue;
-      }
-      Mesh mesh = std::move(*m);
-      // Units as the station's scan import finds them: the one that makes the height a person's (MakeHuman
-      // exports are in decimetres; this bench's own guess read their 17 dm as 17 cm until session 12).
-      const Eigen::AlignedBox3d box = boundingBox(mesh);
-      const auto unit = detectUnitFromHeight(box.max().y() - box.min().y());
-      if (!unit) {
-        std::printf("%s: %s\n", name.c_str(), unit.error().toString().c_str());
-        continue;
-      }
-      for (Vec3& p : mesh.positions)
-        p *= metresPerUnit(*unit);
-      sim::placeOnFloor(mesh);
-      mesh.normals = computeVertexNormals(mesh);
-      Scan scan;
-      scan.mesh = mesh;
-      scan.confidence.assign(mesh.positions.size(), 1.0f);
-      // No joints: the start is the generic body scaled to the stature, in its default pose.
-      avatar::FittedBody f = avatar::genericFitted(g);
-      const Eigen::AlignedBox3d mb = boundingBox(mesh), gb = boundingBox(g.skin);
-      refine::scaleFitted(f, (mb.max().y() - mb.min().y()) / (gb.max().y() - gb.min().y()));
-      f.provenance.assign(f.provenance.size(), avatar::Provenance::kPhoto);
-      auto r = fitAndEvaluate(g, mesh, nullptr, scan, f, nullptr, nullptr, nullptr, name);
-      if (!r) {
-        std::printf("%s: %s\n", name.c_str(), r.error().toString().c_str());
-        continue;
-      }
-      (*r)["scan_file"] = name;
-      std::ofstream(args.out / (fs::path(name).stem().string() + ".json")) << r->dump(2);
-      std::printf(
-          "%-28s start %.1f | avatar->scan mean %.2f p95 %.2f | scan->avatar p95 %.2f mm | flips %zu\n",
-          name.c_str(), (*r)["start_to_truth"]["mean_mm"].get<double>(),
-          (*r)["avatar_to_truth"]["all"]["mean_mm"].get<double>(),
-          (*r)["avatar_to_truth"]["all"]["p95_mm"].get<double>(),
-          (*r)["truth_to_avatar"]["p95_mm"].get<double>(),
-          (*r)["structure"]["flipped_vs_generic_rest"].get<std::size_t>());
-    }
   }
   std::ofstream(args.out / "summary.json") << summary.dump(2);
   return 0;
