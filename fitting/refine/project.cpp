@@ -337,16 +337,32 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
   // here a triangle just past 90 degrees that twelve untangling steps could not straighten sent its whole
   // neighbourhood back to the photo shape (MakeHuman base: the front of the neck base 15-18 mm off a scan 2
   // mm from the truth, neck girth +10 mm; test StationSession.MakeHumanNeckBaseLandsOnTheScan).
+  // Slivers do not count either: a photo-clone triangle less than kSliverAltitude high turns over for any
+  // displacement that differs by that much across it, which is not a fold of the skin. Counted, the four
+  // slivers fanned around MakeHuman male_average's jugular notch stayed "folded" through the twelve
+  // untangling steps and the fall-back put the notch 21 mm off a perfect scan (imported file: neck girth
+  // +16 mm; female_slim_tall -25 mm). Post-processing straightens any that end up turned against the
+  // generic body's rest shape, with the other rest folds.
+  constexpr double kSliverAltitude = 0.001;  // m
   const std::vector<Tri>& tris = generic.skin.triangles;
   STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> photoRest,
                            avatar::restFromCapture(generic, fitted, photo));
+  std::vector<std::uint8_t> sliver(tris.size(), 0);
+  for (std::size_t tri = 0; tri < tris.size(); ++tri) {
+    const Vec3& a = photo[tris[tri][0]];
+    const Vec3& b = photo[tris[tri][1]];
+    const Vec3& c = photo[tris[tri][2]];
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    sliver[tri] = (b - a).cross(c - a).norm() < kSliverAltitude * longest ? 1 : 0;  // twice the area / base
+  }
   auto foldedTriangles = [&](const std::vector<Vec3>& pos) -> Result<std::vector<std::uint32_t>> {
     STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, pos));
     const std::vector<std::uint8_t> inCapture = turnedTriangles(tris, photo, pos);
     const std::vector<std::uint8_t> fromPhotoRest = turnedTriangles(tris, photoRest, rest);
     std::vector<std::uint32_t> out;
     for (std::size_t tri = 0; tri < tris.size(); ++tri)
-      if (inCapture[tri] || fromPhotoRest[tri]) out.push_back(static_cast<std::uint32_t>(tri));
+      if ((inCapture[tri] || fromPhotoRest[tri]) && !sliver[tri])
+        out.push_back(static_cast<std::uint32_t>(tri));
     return out;
   };
   // Folds are resolved in steps, each re-checking them first. Untangle: a few Jacobi steps smooth the

@@ -323,6 +323,12 @@ TEST(StationSession, AScanWithoutPhotosIsFittedFromViewsOfTheScan) {
   EXPECT_LT(truth["avatar_to_truth"]["mean_mm"].get<double>(), 1.5) << truth.dump();
   EXPECT_LT(truth["avatar_to_truth"]["p95_mm"].get<double>(), 6.0) << truth.dump();
   EXPECT_LT(truth["truth_to_avatar"]["area_p95_mm"].get<double>(), 8.0) << truth.dump();
+  // The jugular notch on the scan: refinement no longer counts the slivers fanned around it as folds (they
+  // sent it back to the photo shape, 21 mm off: neck p95 9.2 mm, neck girth +16 mm).
+  EXPECT_LT(truth["avatar_to_truth_by_part"]["neck"]["p95_mm"].get<double>(), 4.0) << truth.dump();
+  EXPECT_EQ(truth["measurements_landmarks"], "avatar");
+  EXPECT_LT(std::abs(truth["measurements"]["neck_girth"]["error_mm"].get<double>()), 5.0) << truth.dump();
+  EXPECT_EQ(fit["post"]["rest_folds"]["after"].get<int>(), 0) << fit["post"].dump();
   fs::remove_all(sessions);
 }
 
