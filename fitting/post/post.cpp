@@ -66,6 +66,7 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
     detail::straddleScan(generic, *scan, options, fitted.provenance, capture, report);
   if (options.shoulderSpline) detail::shoulderSpline(generic, options, fitted.provenance, capture, report);
   if (options.floorContact) detail::liftOntoFloor(options, capture, report);
+  if (options.relaxCrowding) STATION_TRY(detail::relaxCrowding(generic, options, fitted, capture, report));
   // No step may fold the skin: where a triangle (in the default pose) turned against the generic body's
   // orientation while it did not before post-processing, its corners and their neighbours go back where
   // they were; if folds remain after a few passes every vertex goes back.
@@ -160,6 +161,9 @@ std::string postReportJson(const PostReport& r) {
                    {"reordered", r.contoursReordered}, {"crossing_after", r.contoursCrossingAfter},
                    {"projected", r.contoursProjected}, {"vertices_reprojected", r.verticesReprojected}};
   j["straddle"] = {{"vertices", r.verticesStraddled}, {"mean_offset_m", r.straddleMeanOffset}};
+  j["crowding"] = {{"triangles_before", r.crowdedBefore},
+                   {"triangles_after", r.crowdedAfter},
+                   {"vertices_relaxed", r.crowdedVerticesRelaxed}};
   j["shoulder"] = {{"vertices_moved", r.shoulderVerticesMoved}, {"max_move_m", r.shoulderMaxMove}};
   auto finiteOrNull = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
   j["crotch"] = {{"scan_height_m", finiteOrNull(r.crotchScanHeight)},

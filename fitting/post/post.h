@@ -30,6 +30,8 @@ struct PostOptions {
   double straddleMaxOffset = 0.0015;  // ... by at most this much along the normal (m)
   bool shoulderSpline = true;         // rebuild the shoulder top with Hermite splines
   double shoulderTolerance = 0.012;   // shoulder vertices farther than this from the spline move onto it (m)
+  bool relaxCrowding = true;          // even out skin fitting squeezed into slivers, along the surface
+  double crowdedAltitude = 0.002;     // ... triangles lower than this (m) where the generic's are twice that
   bool correctJoints = true;          // elbows and knees to the centre of their contour
   bool floorContact = true;           // no skin below the floor: soles that sank under it are lifted onto it
   bool crotchContact = true;          // the avatar's crotch (saddle between the thighs) onto the scan's
@@ -53,6 +55,9 @@ struct PostReport {
   std::size_t verticesReprojected = 0;  // vertices landed on the scan again after the plane projection
   std::size_t verticesStraddled = 0;    // scan vertices offset so their triangles straddle the scan
   double straddleMeanOffset = 0;        // their mean offset along the normal (m; positive = outwards)
+  std::size_t crowdedBefore = 0;        // crowded triangles (relaxCrowding) before and after
+  std::size_t crowdedAfter = 0;
+  std::size_t crowdedVerticesRelaxed = 0;  // vertices moved along the skin to even them out
   std::size_t shoulderVerticesMoved = 0;
   double shoulderMaxMove = 0;                                          // m
   double crotchScanHeight = std::numeric_limits<double>::quiet_NaN();  // the scan's crotch (m; NaN: none)

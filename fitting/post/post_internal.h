@@ -52,6 +52,15 @@ void shoulderSpline(const body::GenericBody& generic, const PostOptions& options
                     const std::vector<avatar::Provenance>& provenance, std::vector<Vec3>& positions,
                     PostReport& report);
 
+// Crowded skin: triangles fitting squeezed to slivers (under options.crowdedAltitude high where the generic
+// body's are more than twice that; vertices that landed close together on the scan) fold as soon as the body
+// bends (the salsa's neck and shoulders). Their corners and the corners' neighbours slide along the skin
+// towards their neighbours' centroid (ten steps of half the tangential part of the umbrella vector, each
+// ending on the skin as it was: its closest point): the triangles even out while the surface stays. Moves
+// that turn a default-pose triangle over are put back. Counts in the report.
+Status relaxCrowding(const body::GenericBody& generic, const PostOptions& options,
+                     const avatar::FittedBody& fitted, std::vector<Vec3>& positions, PostReport& report);
+
 // Lifts every position below options.floorHeight onto it (a flat sole where the foot stands) and counts them.
 void liftOntoFloor(const PostOptions& options, std::vector<Vec3>& positions, PostReport& report);
 

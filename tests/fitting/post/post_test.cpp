@@ -241,6 +241,7 @@ TEST(Post, ShoulderSplineLeavesScanSkinOnTheScan) {
   PostOptions options;
   options.correctJoints = false;
   options.untangleRest = options.untangleMotion = false;  // the spline alone (untangling smooths a dent)
+  options.relaxCrowding = false;                          // (and the relaxation evens its slivers out)
   for (const avatar::Provenance provenance : {avatar::Provenance::kScan, avatar::Provenance::kPhoto}) {
     avatar::FittedBody f = fitted;
     std::fill(f.provenance.begin(), f.provenance.end(), provenance);
@@ -257,6 +258,71 @@ TEST(Post, ShoulderSplineLeavesScanSkinOnTheScan) {
       EXPECT_GT(moved, 0.01);
     }
   }
+}
+
+// Crowded skin (fitting/post/relax.cpp): vertices that landed close together on the scan leave slivers that
+// fold as soon as the body bends (session 14: once refinement stopped sending the skin around slivers back to
+// the photo shape, MakeHuman base's neck front folded 24 triangles in the salsa's worst frame, 19 with the
+// relaxation; the six bodies' salsa triangle-frames 10,463 -> 7,764). Here a chest vertex slid 95 % of the
+// way to a neighbour squeezes the triangles between them to slivers: relaxed, they are at least 2 mm high
+// again, every moved vertex is still on the surface the skin had, and switched off nothing moves.
+TEST(Post, CrowdedSkinIsEvenedOutAlongTheSurface) {
+  const Mesh& skin = generic().skin;
+  // The front-most vertex of the torso at chest height and its lowest neighbour.
+  std::uint32_t v = 0;
+  for (std::uint32_t i = 0; i < skin.positions.size(); ++i)
+    if (std::abs(skin.positions[i].y() - 1.30) < 0.02 && std::abs(skin.positions[i].x() - 0.06) < 0.02 &&
+        skin.positions[i].z() > skin.positions[v].z())
+      v = i;
+  const auto nb = refine::vertexNeighbours(skin.positions.size(), skin.triangles);
+  ASSERT_GE(nb[v].size(), 4u);
+  const std::uint32_t u = *std::min_element(
+      nb[v].begin(), nb[v].end(),
+      [&](std::uint32_t a, std::uint32_t b) { return skin.positions[a].y() < skin.positions[b].y(); });
+  avatar::FittedBody fitted = avatar::genericFitted(generic());
+  fitted.restPositions[v] += 0.95 * (skin.positions[u] - skin.positions[v]);
+  PostOptions only;  // the relaxation alone
+  only.reorderContours = only.projectContours = only.straddleScan = only.shoulderSpline = false;
+  only.correctJoints = only.floorContact = only.crotchContact = only.untangleRest = only.untangleMotion =
+      false;
+  auto minAltitude = [&](const std::vector<Vec3>& p) {
+    double lowest = 1;
+    for (const Tri& t : skin.triangles) {
+      if (t[0] != v && t[1] != v && t[2] != v) continue;
+      const double longest =
+          std::max({(p[t[1]] - p[t[0]]).norm(), (p[t[2]] - p[t[1]]).norm(), (p[t[0]] - p[t[2]]).norm()});
+      lowest = std::min(lowest, (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).norm() / longest);
+    }
+    return lowest;
+  };
+  ASSERT_LT(minAltitude(fitted.restPositions), 0.002);
+  avatar::FittedBody relaxed = fitted;
+  auto report = postProcess(generic(), nullptr, only, relaxed);
+  ASSERT_TRUE(report) << report.error().toString();
+  EXPECT_GT(report->crowdedBefore, 0u);
+  EXPECT_LT(report->crowdedAfter, report->crowdedBefore);
+  EXPECT_GT(report->crowdedVerticesRelaxed, 0u);
+  EXPECT_GT(minAltitude(relaxed.restPositions), 0.002);
+  Mesh crowdedSkin = skin;  // the surface the skin had: relaxing must not leave it
+  crowdedSkin.positions = fitted.restPositions;
+  auto surface = refine::buildScanIndex(crowdedSkin, {});
+  ASSERT_TRUE(surface) << surface.error().toString();
+  std::vector<Vec3f> moved;
+  for (std::size_t i = 0; i < skin.positions.size(); ++i)
+    if (relaxed.restPositions[i] != fitted.restPositions[i])
+      moved.push_back(relaxed.restPositions[i].cast<float>());
+  ASSERT_FALSE(moved.empty());
+  std::vector<ClosestPoint> near(moved.size());
+  surface->caster.closestPoints(moved, 0.05f, near);
+  for (std::size_t i = 0; i < moved.size(); ++i) {
+    ASSERT_TRUE(near[i].found());
+    EXPECT_LT((near[i].point - moved[i]).norm(), 1e-5) << i;
+  }
+  only.relaxCrowding = false;
+  avatar::FittedBody untouched = fitted;
+  ASSERT_TRUE(postProcess(generic(), nullptr, only, untouched));
+  for (std::size_t i = 0; i < skin.positions.size(); ++i)
+    EXPECT_EQ(untouched.restPositions[i], fitted.restPositions[i]) << i;
 }
 
 // The crotch onto the scan's: the generic body's midline has two vertices 8-9 cm apart under the trunk, so
@@ -321,6 +387,7 @@ TEST(Post, SunkSolesAreLiftedOntoTheFloorAndNothingElseMoves) {
   PostOptions options;
   options.correctJoints = false;
   options.shoulderSpline = false;
+  options.relaxCrowding = false;  // the sunk soles are crowded skin too
   auto report = postProcess(generic(), nullptr, options, fitted);
   ASSERT_TRUE(report) << report.error().toString();
   EXPECT_EQ(report->floorVerticesLifted, below);
