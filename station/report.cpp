@@ -102,7 +102,10 @@ json drawFeatures(const SessionLayout& layout) {
   std::error_code ec;
   for (const fs::directory_entry& e : fs::directory_iterator(layout.photos(), ec)) {
     const std::string camera = e.path().stem().string();
-    const photo::ViewFeatures* view = features->find(photo::canonicalViewName(camera));
+    const std::string prefix = SessionLayout::kScanViewPrefix;  // a view rendered of the scan
+    const bool scanView = camera.rfind(prefix, 0) == 0;
+    const photo::ViewFeatures* view =
+        features->find(scanView ? camera.substr(prefix.size()) : photo::canonicalViewName(camera));
     if (!view) continue;
     auto photoImage = readImage8(e.path());
     if (!photoImage) continue;
@@ -322,7 +325,7 @@ Status writeReport(const StageContext& context, const exporter::AvatarExport& av
       html(context.sessionId) + "</code>).</p>";
   for (const json& f : files["features_overlays"])
     page += image(l, f["file"].get<std::string>(), f["view"].get<std::string>());
-  if (files.contains("beside_photos")) {
+  if (files.contains("beside_photos") && !files["beside_photos"].empty()) {
     page += "<h2>Photos beside the avatar seen by the same camera</h2>";
     for (const json& f : files["beside_photos"])
       page += image(l, f["file"].get<std::string>(), f["view"].get<std::string>());

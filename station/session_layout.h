@@ -16,6 +16,8 @@ struct SessionLayout {
   std::filesystem::path raw() const { return dir / "raw"; }
   std::filesystem::path scan() const { return dir / "scan.ply"; }
   std::filesystem::path photos() const { return dir / "photos"; }
+  // photos/<kScanViewPrefix><view>.png: a view rendered of the scan when no camera gave a photo.
+  static constexpr const char* kScanViewPrefix = "scan_";
   std::filesystem::path body() const { return dir / "body"; }
   std::filesystem::path fit() const { return body() / "fit.json"; }  // the FittedBody (shape + pose)
   std::filesystem::path features() const { return body() / "features.json"; }

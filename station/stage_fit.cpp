@@ -69,7 +69,8 @@ Result<std::vector<photo::PhotoView>> scanViews(const StageContext& context, con
     v.image = std::move(r.image);
     v.plate = std::move(r.plate);
     v.camera = r.camera;
-    STATION_TRY(writePng(context.layout.photos() / ("scan_" + r.name + ".png"), v.image));
+    STATION_TRY(
+        writePng(context.layout.photos() / (SessionLayout::kScanViewPrefix + r.name + ".png"), v.image));
     views.push_back(std::move(v));
   }
   return views;

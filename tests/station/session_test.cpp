@@ -350,6 +350,8 @@ TEST(StationSession, AScannersFileAloneNeedsNoDevice) {
   EXPECT_FALSE(session.report["fit"].contains("truth"));
   const std::string id = session.report["session"]["id"].get<std::string>();
   EXPECT_TRUE(fs::exists(sessions / id / "photos" / "scan_front.png"));
+  // The report shows the feature points on the rendered views as it does on photos.
+  EXPECT_TRUE(fs::exists(sessions / id / "preview" / "features_scan_front.png"));
   EXPECT_TRUE(fs::exists(sessions / id / "body" / "avatar.x3d"));
   fs::remove_all(sessions);
 }
