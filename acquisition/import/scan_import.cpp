@@ -147,7 +147,8 @@ ConfigSchema importConfigSchema() {
   const ImportOptions d;
   ConfigSchema s;
   s.addString("scan_import.path", "",
-              "scanner mesh file (.ply .obj .stl .wrl .wrz .x3d) used as the range input");
+              "scanner mesh file (.ply .obj .stl .wrl .wrz .x3d) used as the range input; with no camera, "
+              "photo-cloning works from views rendered of it");
   s.addEnum("scan_import.units", d.units, {"auto", "m", "dm", "cm", "mm", "in"},
             "length unit of the file; auto picks the one that makes the mesh 0.5-2.5 m tall");
   s.addEnum("scan_import.up", d.up, {"auto", "y", "z"}, "the file's up axis; auto = the longer of Y and Z");
