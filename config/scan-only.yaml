@@ -1,7 +1,7 @@
 # A scanner's file on its own: no range head, no camera. The station imports the mesh (units, up axis and
 # facing detected, placed in the H-Anim frame), renders stand-in photos of it for photo-cloning (the skeleton,
 # posture and photo shape; photos/scan_*.png in the session), then refines the generic body onto the scan as
-# a booth session does. The avatar's texture is the scan's colour (one grey when the file has no vertex
+# a booth session does. The avatar's texture is the scan's colour (one skin tone when the file has no vertex
 # colours). Point scan_import.path at your scanner's export (PLY, OBJ, STL, WRL, WRZ, X3D).
 session:
   label: scanner file

@@ -1,4 +1,5 @@
-// Scan files: binary little-endian PLY with per-vertex confidence and view count.
+// Scan files: binary little-endian PLY with per-vertex confidence and view count (and colour when the scan
+// has one: an imported scanner's file).
 #include <bit>
 #include <cstring>
 #include <sstream>
@@ -77,12 +78,14 @@ Status writeScan(const std::filesystem::path& plyPath, const Scan& scan) {
     }
   }
   const bool normals = m.hasNormals();
+  const bool colours = m.hasColours();
   std::string out;
   out += "ply\nformat binary_little_endian 1.0\ncomment station scan (acquisition/fusion)\n";
   out += "element vertex " + std::to_string(n) + "\n";
   out += "property float x\nproperty float y\nproperty float z\n";
   if (normals) out += "property float nx\nproperty float ny\nproperty float nz\n";
   out += "property float confidence\nproperty uchar views\n";
+  if (colours) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   out += "element face " + std::to_string(m.triangleCount()) + "\n";
   out += "property list uchar uint vertex_indices\nend_header\n";
   out.reserve(out.size() + n * 29 + m.triangleCount() * 13);
@@ -95,6 +98,10 @@ Status writeScan(const std::filesystem::path& plyPath, const Scan& scan) {
     }
     put(out, scan.confidence[v]);
     put(out, scan.viewCount[v]);
+    if (colours) {
+      for (int i = 0; i < 3; ++i)
+        put(out, m.colours[v][i]);
+    }
   }
   for (const Tri& t : m.triangles) {
     put(out, std::uint8_t{3});
@@ -150,7 +157,8 @@ Result<Scan> readScan(const std::filesystem::path& plyPath) {
   for (const Element& e : elements) {
     if (e.name == "vertex") {
       sawVertex = true;
-      int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, ic = -1, iv = -1;
+      int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, ic = -1, iv = -1, ir = -1, ig = -1,
+          ib = -1;
       std::size_t stride = 0;
       std::vector<std::size_t> offsets;
       for (std::size_t i = 0; i < e.properties.size(); ++i) {
@@ -167,6 +175,9 @@ Result<Scan> readScan(const std::filesystem::path& plyPath) {
         if (p.name == "nz") inz = ii;
         if (p.name == "confidence") ic = ii;
         if (p.name == "views") iv = ii;
+        if (p.name == "red") ir = ii;
+        if (p.name == "green") ig = ii;
+        if (p.name == "blue") ib = ii;
       }
       if (ix < 0 || iy < 0 || iz < 0) return fail("vertex element lacks x, y or z");
       if (ic < 0 || iv < 0) {
@@ -180,6 +191,8 @@ Result<Scan> readScan(const std::filesystem::path& plyPath) {
       scan.viewCount.resize(e.count);
       const bool normals = inx >= 0 && iny >= 0 && inz >= 0;
       if (normals) scan.mesh.normals.resize(e.count);
+      const bool colours = ir >= 0 && ig >= 0 && ib >= 0;
+      if (colours) scan.mesh.colours.resize(e.count);
       const auto at = [&](const char* rec, int i) {
         return readScalar(rec + offsets[i], e.properties[i].type);
       };
@@ -189,6 +202,10 @@ Result<Scan> readScan(const std::filesystem::path& plyPath) {
         if (normals) scan.mesh.normals[v] = Vec3f(at(rec, inx), at(rec, iny), at(rec, inz)).cast<float>();
         scan.confidence[v] = static_cast<float>(at(rec, ic));
         scan.viewCount[v] = static_cast<std::uint8_t>(std::clamp(at(rec, iv), 0.0, 255.0));
+        if (colours) {
+          auto channel = [&](int i) { return static_cast<std::uint8_t>(std::clamp(at(rec, i), 0.0, 255.0)); };
+          scan.mesh.colours[v] = Rgb8(channel(ir), channel(ig), channel(ib));
+        }
       }
       offset += e.count * stride;
     } else if (e.name == "face") {

@@ -1,6 +1,10 @@
 #include "acquisition/import/scan_views.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <numbers>
 
 #include "core/raycast/ray_caster.h"
@@ -29,6 +33,33 @@ CameraModel viewCamera(const ScanViewOptions& o, double azimuthDeg, double dista
   return camera;
 }
 
+// The backdrop: options.backdrop unless the scan's own colours come close to it (a blue shirt on the blue
+// backdrop would leave a hole in the silhouette); then the candidate the fewest of its vertices come close
+// to.
+Rgb8 backdropFor(const Mesh& scan, const ScanViewOptions& options) {
+  if (!scan.hasColours()) return options.backdrop;
+  constexpr int kClose =
+      60;  // largest channel difference that counts as close (photo-cloning's threshold: 28)
+  const std::array<Rgb8, 5> candidates = {options.backdrop, Rgb8(40, 200, 60), Rgb8(220, 40, 220),
+                                          Rgb8(15, 15, 15), Rgb8(245, 245, 245)};
+  Rgb8 best = options.backdrop;
+  std::size_t fewest = std::numeric_limits<std::size_t>::max();
+  for (const Rgb8& c : candidates) {
+    std::size_t close = 0;
+    for (const Rgb8& colour : scan.colours) {
+      int largest = 0;
+      for (int i = 0; i < 3; ++i)
+        largest = std::max(largest, std::abs(int(colour[i]) - int(c[i])));
+      close += largest < kClose ? 1 : 0;
+    }
+    if (close < fewest) {
+      fewest = close;
+      best = c;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 Result<std::vector<ScanView>> renderScanViews(const Mesh& scan, const ScanViewOptions& options) {
@@ -49,7 +80,7 @@ Result<std::vector<ScanView>> renderScanViews(const Mesh& scan, const ScanViewOp
   STATION_ASSIGN_OR_RETURN(const RayCaster caster, RayCaster::build(scan));
 
   RenderOptions shading;  // flat: every pixel of the scan is its albedo, so the silhouette is the contrast
-  shading.backdrop = options.backdrop;
+  shading.backdrop = backdropFor(scan, options);
   shading.defaultColour = options.defaultColour;
   shading.ambient = 1.0;
   shading.diffuse = 0.0;
@@ -85,9 +116,9 @@ Result<std::vector<ScanView>> renderScanViews(const Mesh& scan, const ScanViewOp
     v.plate = ImageRgb8(options.width, options.height, 3);
     for (int y = 0; y < options.height; ++y) {
       for (int x = 0; x < options.width; ++x) {
-        v.plate.at(x, y, 0) = options.backdrop.x();
-        v.plate.at(x, y, 1) = options.backdrop.y();
-        v.plate.at(x, y, 2) = options.backdrop.z();
+        v.plate.at(x, y, 0) = shading.backdrop.x();
+        v.plate.at(x, y, 1) = shading.backdrop.y();
+        v.plate.at(x, y, 2) = shading.backdrop.z();
       }
     }
     views.push_back(std::move(v));

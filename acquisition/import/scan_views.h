@@ -4,7 +4,7 @@
 // rendered by ray casting through cameras where the booth's body and face cameras stand (front, left, right,
 // back at 3 m; the face close-ups at 1.2 m), flat-shaded in one colour over a plain backdrop, each with its
 // empty plate. Photo-cloning then finds silhouettes, features and posture in them as in real photos; the
-// texture is the scan's vertex colours where it has them, one grey where it does not.
+// texture is the scan's vertex colours where it has them, one skin tone where it does not.
 
 #include <string>
 #include <vector>
@@ -26,12 +26,13 @@ struct ScanView {
 
 // How the views are taken.
 struct ScanViewOptions {
-  int width = 1280;                          // pixels, > 0
-  int height = 960;                          // pixels, > 0
-  double bodyDistanceMetres = 3.0;           // body cameras' distance from the vertical axis, > 0
-  double faceDistanceMetres = 1.2;           // face cameras' distance from the vertical axis, > 0
-  bool faceViews = true;                     // also render face_front and face_side
-  Rgb8 backdrop = Rgb8(90, 130, 170);        // behind the scan: a mid blue, far from skin tones and grey
+  int width = 1280;                    // pixels, > 0
+  int height = 960;                    // pixels, > 0
+  double bodyDistanceMetres = 3.0;     // body cameras' distance from the vertical axis, > 0
+  double faceDistanceMetres = 1.2;     // face cameras' distance from the vertical axis, > 0
+  bool faceViews = true;               // also render face_front and face_side
+  Rgb8 backdrop = Rgb8(90, 130, 170);  // behind the scan: a mid blue, far from skin tones and grey (a
+                                       // coloured scan close to it gets a green, magenta, black or white one)
   Rgb8 defaultColour = Rgb8(190, 175, 160);  // the scan's colour where it has no vertex colours
 };
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/fs.h"
+#include "core/image.h"
 #include "core/meshio/mesh_io.h"
 #include "fitting/body/generic_body.h"
 #include "station/app.h"
@@ -353,6 +354,41 @@ TEST(StationSession, AScannersFileAloneNeedsNoDevice) {
   // The report shows the feature points on the rendered views as it does on photos.
   EXPECT_TRUE(fs::exists(sessions / id / "preview" / "features_scan_front.png"));
   EXPECT_TRUE(fs::exists(sessions / id / "body" / "avatar.x3d"));
+  fs::remove_all(sessions);
+}
+
+// A scanner's file with vertex colours (here MakeHuman female_average painted red above the waist and blue
+// below, written as PLY): the colours survive the import and scan.ply, show in the views rendered of the
+// scan, and the avatar's texture carries them (before session 14 scan.ply dropped them: one grey).
+TEST(StationSession, AColouredScansColoursReachTheAvatarsTexture) {
+  STATION_REQUIRE_SHARED(body, "bodies/makehuman/mh_female_average.obj");
+  auto mesh = readMesh(body);
+  ASSERT_TRUE(mesh) << mesh.error().toString();
+  const Eigen::AlignedBox3d box = boundingBox(*mesh);
+  const double waist = box.min().y() + 0.6 * (box.max().y() - box.min().y());
+  mesh->colours.clear();
+  for (const Vec3& p : mesh->positions)
+    mesh->colours.push_back(p.y() > waist ? Rgb8(200, 40, 40) : Rgb8(40, 60, 200));
+  const fs::path sessions = freshDir("coloured_scan");
+  const fs::path file = sessions / "painted.ply";
+  ASSERT_TRUE(writePly(file, *mesh));
+  const SessionReport session =
+      runSmallSession(sessions / "s", {"--set", "scan_import.path=" + file.string()},
+                      std::string(STATION_SOURCE_DIR) + "/config/scan-only.yaml");
+  ASSERT_TRUE(session.error.empty()) << session.error;
+  const std::string id = session.report["session"]["id"].get<std::string>();
+  auto texture = readImage8(sessions / "s" / id / "body" / "avatar.png");
+  ASSERT_TRUE(texture) << texture.error().toString();
+  std::size_t red = 0, blue = 0;
+  for (int y = 0; y < texture->height(); ++y)
+    for (int x = 0; x < texture->width(); ++x) {
+      const int r = texture->at(x, y, 0), b = texture->at(x, y, 2);
+      red += r > 150 && b < 90;
+      blue += b > 150 && r < 90;
+    }
+  const std::size_t texels = static_cast<std::size_t>(texture->width()) * texture->height();
+  EXPECT_GT(red, texels / 20) << "red texels";
+  EXPECT_GT(blue, texels / 20) << "blue texels";
   fs::remove_all(sessions);
 }
 

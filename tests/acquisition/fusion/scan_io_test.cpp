@@ -31,6 +31,29 @@ TEST(ScanIo, RoundTripKeepsGeometryConfidenceAndViews) {
     EXPECT_EQ(back->mesh.triangles[t], scan.mesh.triangles[t]);
 }
 
+// An imported scanner's file keeps its vertex colours through scan.ply (the views rendered of the scan for
+// photo-cloning show them, so the avatar's texture is the scan's); a fused scan has none and gets none.
+TEST(ScanIo, ColoursRoundTripWhenTheScanHasThem) {
+  Scan scan;
+  scan.mesh.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  scan.mesh.triangles = {Tri(0, 1, 2)};
+  scan.confidence = {1, 1, 1};
+  scan.viewCount = {1, 1, 1};
+  const auto dir = station::testing::makeTempDir("scan_io_colours");
+  ASSERT_TRUE(writeScan(dir / "plain.ply", scan));
+  auto plain = readScan(dir / "plain.ply");
+  ASSERT_TRUE(plain) << plain.error().toString();
+  EXPECT_FALSE(plain->mesh.hasColours());
+  scan.mesh.colours = {Rgb8(255, 0, 0), Rgb8(0, 128, 0), Rgb8(10, 20, 250)};
+  ASSERT_TRUE(writeScan(dir / "coloured.ply", scan));
+  auto coloured = readScan(dir / "coloured.ply");
+  ASSERT_TRUE(coloured) << coloured.error().toString();
+  ASSERT_TRUE(coloured->mesh.hasColours());
+  for (std::size_t v = 0; v < 3; ++v)
+    EXPECT_EQ(coloured->mesh.colours[v], scan.mesh.colours[v]) << v;
+  EXPECT_FLOAT_EQ(coloured->confidence[2], 1.0f);
+}
+
 TEST(ScanIo, ErrorsNameTheFile) {
   const auto dir = station::testing::makeTempDir("scan_io_bad");
   Scan bad;

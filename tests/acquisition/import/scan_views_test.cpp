@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 
 #include "acquisition/import/scan_views.h"
 #include "sim/body.h"
@@ -104,6 +105,36 @@ TEST(ScanViews, TheScansColoursShow) {
       if (differs(front.image, front.plate, x, y) && front.image.at(x, y, 0) != o.defaultColour.x())
         ++coloured;
   EXPECT_GT(coloured, 200);
+}
+
+// A scan coloured like the default backdrop (a blue suit) is rendered over another one: every scan pixel
+// stands out of its plate by more than photo-cloning's threshold (28).
+TEST(ScanViews, AScanColouredLikeTheBackdropGetsAnother) {
+  Mesh scan = visitor(false);
+  ScanViewOptions o;
+  o.width = 160;
+  o.height = 120;
+  o.faceViews = false;
+  scan.colours.assign(scan.positions.size(), o.backdrop);
+  auto views = renderScanViews(scan, o);
+  ASSERT_TRUE(views) << views.error().toString();
+  const ScanView& front = views->front();
+  EXPECT_NE(front.plate.at(0, 0, 0) * 65536 + front.plate.at(0, 0, 1) * 256 + front.plate.at(0, 0, 2),
+            o.backdrop.x() * 65536 + o.backdrop.y() * 256 + o.backdrop.z());
+  int scanPixels = 0, faint = 0;
+  for (int y = 0; y < front.image.height(); ++y)
+    for (int x = 0; x < front.image.width(); ++x) {
+      if (front.image.at(x, y, 0) != o.backdrop.x() || front.image.at(x, y, 1) != o.backdrop.y() ||
+          front.image.at(x, y, 2) != o.backdrop.z())
+        continue;  // not a scan pixel (the scan is the old backdrop colour)
+      ++scanPixels;
+      int largest = 0;
+      for (int c = 0; c < 3; ++c)
+        largest = std::max(largest, std::abs(int(front.image.at(x, y, c)) - int(front.plate.at(x, y, c))));
+      faint += largest <= 28 ? 1 : 0;
+    }
+  EXPECT_GT(scanPixels, 500);
+  EXPECT_EQ(faint, 0);
 }
 
 TEST(ScanViews, RefusesScansNoPersonsSizeInMetres) {
