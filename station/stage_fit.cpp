@@ -278,8 +278,17 @@ Result<json> runFitStage(const StageContext& context) {
   STATION_ASSIGN_OR_RETURN(const std::optional<photo::Features> edited, operatorFeatures(context));
   context.progress.event(
       {"progress", "fit", "", 0, 4, "photo-cloning from " + std::to_string(views.size()) + " photos"});
-  STATION_ASSIGN_OR_RETURN(photo::PhotoCloneResult clone,
-                           photo::photoClone(generic, views, photoOptions, edited ? &*edited : nullptr));
+  Result<photo::PhotoCloneResult> cloned =
+      photo::photoClone(generic, views, photoOptions, edited ? &*edited : nullptr);
+  if (!cloned && fromScanViews) {
+    return Error(
+        cloned.error().code(),
+        "photo-cloning found no standing person in the views rendered of the scan (" +
+            context.layout.photos().string() + "/scan_*.png): " + cloned.error().message() +
+            ". Check that scan_import.path is a whole-body scan of one person standing with the arms "
+            "20-45 degrees from the body, or add body cameras");
+  }
+  STATION_ASSIGN_OR_RETURN(photo::PhotoCloneResult clone, std::move(cloned));
   for (const std::string& w : clone.warnings)
     context.warn("fit", w);
   STATION_TRY(writeFileAtomic(context.layout.features(), photo::featuresToJson(clone.features)));

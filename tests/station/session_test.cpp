@@ -427,6 +427,28 @@ TEST(StationRun, ABrokenSimBodyIsAClearErrorAndNoCrash) {
   EXPECT_NE(r.err.find("nowhere.obj"), std::string::npos) << r.err;
 }
 
+// A scanner's file that is no person (a 1.7 m box) with no camera: a clear error that says the rendered views
+// show no standing person, where they are and what to check, exit code 3 (bad input), no crash.
+TEST(StationRun, AScanOfNoPersonWithoutCamerasIsAClearError) {
+  const fs::path dir = freshDir("box_scan");
+  std::string obj;
+  for (double x : {-0.25, 0.25})
+    for (double y : {0.0, 1.7})
+      for (double z : {-0.15, 0.15})
+        obj += "v " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(z) + "\n";
+  for (const char* f : {"1 2 4", "1 4 3", "5 7 8", "5 8 6", "1 5 6", "1 6 2", "3 4 8", "3 8 7", "1 3 7",
+                        "1 7 5", "2 6 8", "2 8 4"})
+    obj += std::string("f ") + f + "\n";
+  ASSERT_TRUE(writeFileAtomic(dir / "box.obj", obj));
+  CliRun r = run({"run", std::string(STATION_SOURCE_DIR) + "/config/scan-only.yaml", "--sessions",
+                  (dir / "sessions").string(), "--events", "quiet", "--set",
+                  "scan_import.path=" + (dir / "box.obj").string()});
+  EXPECT_EQ(r.code, kExitBadInput) << r.err;
+  EXPECT_NE(r.err.find("no standing person in the views rendered of the scan"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("scan_*.png"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace station
 
