@@ -12,3 +12,10 @@ scan_import:
   facing: auto       # auto | +x | -x | +y | -y | +z | -z
 capture:
   min_range_heads: 0   # no range heads: the scan comes from the file
+fitting:
+  refine:
+    # A scanner's file is a whole, clean surface: four re-landing passes instead of two put more of the skin
+    # the fold untangling moved back onto it (tools/bench_external.py, session 14: female_slim_tall thigh
+    # +14.3 -> +7.4 mm, truth -> avatar per area 6.37 -> 5.84 mm; every MakeHuman file equal or better). On the
+    # booth's fused scans with their holes the gain is mixed, so demo.yaml keeps two.
+    reland_passes: 4
