@@ -31,6 +31,14 @@ Vec3 triangleNormal(const Mesh& mesh, std::size_t triangle) {
   return len > 0.0 ? Vec3(n / len) : Vec3::Zero();
 }
 
+double triangleAltitude(std::span<const Vec3> positions, const Tri& t) {
+  const Vec3& a = positions[t[0]];
+  const Vec3& b = positions[t[1]];
+  const Vec3& c = positions[t[2]];
+  const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+  return longest > 0 ? (b - a).cross(c - a).norm() / longest : 0.0;
+}
+
 std::vector<std::uint8_t> turnedTriangles(std::span<const Tri> triangles, std::span<const Vec3> before,
                                           std::span<const Vec3> after) {
   std::vector<std::uint8_t> turned(triangles.size(), 0);

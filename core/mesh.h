@@ -44,6 +44,9 @@ double surfaceArea(const Mesh& mesh);
 std::vector<Vec3f> computeVertexNormals(const Mesh& mesh);
 // Unit normal of one triangle (zero for a degenerate triangle).
 Vec3 triangleNormal(const Mesh& mesh, std::size_t triangle);
+// Smallest altitude of triangle `t` over `positions`: twice its area over its longest edge (0 when
+// degenerate).
+double triangleAltitude(std::span<const Vec3> positions, const Tri& t);
 // Per triangle, 1 where its normal with positions `after` points more than 90 degrees away from its normal
 // with positions `before` (the same vertex indices): a fold or a turned-over triangle. Degenerate: 0.
 std::vector<std::uint8_t> turnedTriangles(std::span<const Tri> triangles, std::span<const Vec3> before,

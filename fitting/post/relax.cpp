@@ -1,25 +1,16 @@
 // Crowded skin evened out along the surface (see post_internal.h relaxCrowding).
-#include <algorithm>
 #include <limits>
 
 #include "core/raycast/ray_caster.h"
 #include "fitting/post/post_internal.h"
+#include "fitting/refine/undo_folds.h"
 
 namespace station::post::detail {
 namespace {
 
-constexpr int kIterations = 10;    // tangential umbrella steps
-constexpr double kWeight = 0.5;    // fraction of the step taken each time
-constexpr int kRevertPasses = 12;  // passes putting back the moves that turn a default-pose triangle over
-
-// Smallest altitude of a triangle: twice its area over its longest edge (0 for a degenerate one).
-double altitude(const std::vector<Vec3>& p, const Tri& t) {
-  const Vec3& a = p[t[0]];
-  const Vec3& b = p[t[1]];
-  const Vec3& c = p[t[2]];
-  const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-  return longest > 0 ? (b - a).cross(c - a).norm() / longest : 0.0;
-}
+constexpr int kIterations = 10;  // tangential umbrella steps
+constexpr double kWeight = 0.5;  // fraction of the step taken each time
+constexpr int kUndoRounds = 11;  // rounds undoing the moves around a turned default-pose triangle
 
 }  // namespace
 
@@ -31,8 +22,8 @@ Status relaxCrowding(const body::GenericBody& generic, const PostOptions& option
   auto crowdedTriangles = [&](const std::vector<Vec3>& p) {
     std::vector<std::uint32_t> out;
     for (std::size_t t = 0; t < tris.size(); ++t)
-      if (altitude(p, tris[t]) < options.crowdedAltitude &&
-          altitude(generic.skin.positions, tris[t]) > 2 * options.crowdedAltitude)
+      if (triangleAltitude(p, tris[t]) < options.crowdedAltitude &&
+          triangleAltitude(generic.skin.positions, tris[t]) > 2 * options.crowdedAltitude)
         out.push_back(static_cast<std::uint32_t>(t));
     return out;
   };
@@ -77,30 +68,23 @@ Status relaxCrowding(const body::GenericBody& generic, const PostOptions& option
       if (onSurface[i].found()) next[movableList[i]] = onSurface[i].point.cast<double>();
     trial.swap(next);
   }
-  // No default-pose triangle may turn over for it: the moved corners of one that does, and their
-  // neighbours, go back.
+  // No default-pose triangle may turn over for it: the moves of the corners of one that does, and of their
+  // neighbours, are undone (every move, when that does not end it).
   STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> restBefore,
                            avatar::restFromCapture(generic, fitted, before));
   const std::vector<std::uint8_t> turnedBefore = turnedTriangles(tris, generic.skin.positions, restBefore);
-  for (int pass = 0; pass < kRevertPasses; ++pass) {
-    STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, trial));
+  auto newTurns = [&](const std::vector<Vec3>& p) -> Result<std::vector<std::uint32_t>> {
+    STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, p));
     const std::vector<std::uint8_t> turned = turnedTriangles(tris, generic.skin.positions, rest);
-    bool reverted = false;
-    for (std::size_t t = 0; t < tris.size(); ++t) {
-      if (!turned[t] || turnedBefore[t]) continue;
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t v = tris[t][k];
-        for (std::uint32_t u : nb[v]) {
-          reverted = reverted || trial[u] != before[u];
-          trial[u] = before[u];
-        }
-        reverted = reverted || trial[v] != before[v];
-        trial[v] = before[v];
-      }
-    }
-    if (!reverted) break;
-    if (pass == kRevertPasses - 1) trial = before;  // still turning: nothing moves
-  }
+    std::vector<std::uint32_t> out;
+    for (std::size_t t = 0; t < tris.size(); ++t)
+      if (turned[t] && !turnedBefore[t]) out.push_back(static_cast<std::uint32_t>(t));
+    return out;
+  };
+  std::vector<std::uint8_t> moved(n, 0);
+  for (std::size_t v = 0; v < n; ++v)
+    moved[v] = trial[v] != before[v] ? 1 : 0;
+  STATION_TRY(refine::detail::undoMovesAroundFolds(tris, nb, newTurns, before, trial, moved, kUndoRounds));
   std::size_t relaxed = 0;
   for (std::size_t v = 0; v < n; ++v)
     relaxed += trial[v] != before[v] ? 1 : 0;

@@ -348,13 +348,8 @@ Result<ProjectionResult> projectToScan(const body::GenericBody& generic, const S
   STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> photoRest,
                            avatar::restFromCapture(generic, fitted, photo));
   std::vector<std::uint8_t> sliver(tris.size(), 0);
-  for (std::size_t tri = 0; tri < tris.size(); ++tri) {
-    const Vec3& a = photo[tris[tri][0]];
-    const Vec3& b = photo[tris[tri][1]];
-    const Vec3& c = photo[tris[tri][2]];
-    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    sliver[tri] = (b - a).cross(c - a).norm() < kSliverAltitude * longest ? 1 : 0;  // twice the area / base
-  }
+  for (std::size_t tri = 0; tri < tris.size(); ++tri)
+    sliver[tri] = triangleAltitude(photo, tris[tri]) < kSliverAltitude ? 1 : 0;
   auto foldedTriangles = [&](const std::vector<Vec3>& pos) -> Result<std::vector<std::uint32_t>> {
     STATION_ASSIGN_OR_RETURN(const std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, pos));
     const std::vector<std::uint8_t> inCapture = turnedTriangles(tris, photo, pos);

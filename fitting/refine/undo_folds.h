@@ -1,6 +1,6 @@
 #pragma once
-// Undoing the moves of a re-landing pass around the folds it made (internal to fitting/refine; a header so
-// the rule is tested on its own).
+// Undoing the moves of a re-landing pass around the folds it made (internal to fitting/refine and
+// fitting/post's crowding relaxation; a header so the rule is tested on its own).
 
 #include <cstdint>
 #include <vector>
