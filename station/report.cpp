@@ -1,5 +1,7 @@
 #include "station/report.h"
 
+#include <algorithm>
+#include <functional>
 #include <sstream>
 #include <system_error>
 
@@ -220,9 +222,22 @@ std::string animationSection(const json& a) {
   std::string segments;
   for (auto& [segment, n] : a["worst_frame_by_segment"].items())
     segments += (segments.empty() ? "" : ", ") + segment + " " + std::to_string(n.get<std::size_t>());
-  return t + std::to_string(a["frames_with_folds"].get<std::size_t>()) + " frames fold, at worst " +
-         std::to_string(worst) + " triangles (frame " + std::to_string(a["worst_frame"].get<std::size_t>()) +
-         ", " + number(a["worst_frame_seconds"], 2) + " s: " + html(segments) + ").</p>";
+  t += std::to_string(a["frames_with_folds"].get<std::size_t>()) + " frames fold, at worst " +
+       std::to_string(worst) + " triangles (frame " + std::to_string(a["worst_frame"].get<std::size_t>()) +
+       ", " + number(a["worst_frame_seconds"], 2) + " s: " + html(segments) + ").";
+  // Where the folds are over the whole clip: the segments with the most folded triangle-frames.
+  if (a.contains("total_by_segment") && a["total_by_segment"].is_object() && !a["total_by_segment"].empty()) {
+    std::vector<std::pair<std::size_t, std::string>> totals;
+    for (auto& [segment, n] : a["total_by_segment"].items())
+      totals.emplace_back(n.get<std::size_t>(), segment);
+    std::sort(totals.begin(), totals.end(), std::greater<>());
+    std::string most;
+    for (std::size_t i = 0; i < totals.size() && i < 6; ++i)
+      most += (most.empty() ? "" : ", ") + totals[i].second + " " + std::to_string(totals[i].first);
+    t += " Over the clip " + std::to_string(a.value("total_folded", std::size_t{0})) +
+         " folded triangle-frames, most in " + html(most) + ".";
+  }
+  return t + "</p>";
 }
 
 // measurementsJson's object {key: {iso, unit, value}} as the report's array of {key, iso_name, value, unit}.

@@ -117,6 +117,10 @@ Result<MotionFolds> MotionFoldCheck::run(std::span<const Vec3> restPositions,
       }
     }
   }
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    if (out.framesFolding[t] > 0)
+      out.totalBySegment[std::string(hanim::joints()[generic.triangleSegment[t]].segment)] +=
+          out.framesFolding[t];
   return out;
 }
 

@@ -27,6 +27,7 @@ struct MotionFolds {
   std::map<std::string, std::size_t> worstBySegment;  // folded triangles of the worst frame by segment
   std::vector<std::uint32_t> worstTriangles;          // and their indices (generic body triangles)
   std::vector<std::uint32_t> framesFolding;           // per triangle: frames in which it folds
+  std::map<std::string, std::size_t> totalBySegment;  // folded triangle-frames over the clip by segment
   std::vector<std::uint32_t> foldsPerFrame;           // per frame checked: triangles folded
 };
 

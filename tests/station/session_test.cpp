@@ -145,9 +145,18 @@ void checkReportHoldsTheDocumentedFields(const Session& s) {
   EXPECT_GT(animation["frames_checked"].get<int>(), 30);
   EXPECT_EQ(animation["motion"], "builtin:walk-in-place");
   EXPECT_EQ(report["fit"]["post"]["rest_folds"]["after"].get<int>(), 0) << report["fit"]["post"].dump();
+  // ... and where the avatar folds over the whole clip, by segment: the same triangle-frames as the total.
+  ASSERT_TRUE(animation.contains("total_by_segment") && animation["total_by_segment"].is_object());
+  std::size_t bySegment = 0;
+  for (const auto& [segment, n] : animation["total_by_segment"].items())
+    bySegment += n.get<std::size_t>();
+  EXPECT_EQ(bySegment, animation["total_folded"].get<std::size_t>()) << animation.dump();
   auto page = readFile(s.dir() / "report.html");
   ASSERT_TRUE(page);
   EXPECT_NE(page->find("Animation check"), std::string::npos);
+  if (bySegment > 0) {
+    EXPECT_NE(page->find("folded triangle-frames, most in"), std::string::npos) << "the report names them";
+  }
   EXPECT_NE(page->find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(page->find("Measurements"), std::string::npos);
   EXPECT_NE(page->find("inside leg length"), std::string::npos) << "the measurement table lists ISO names";

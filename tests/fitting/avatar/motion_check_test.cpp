@@ -1,5 +1,5 @@
 // motionFolds: the generic body played as an avatar folds nothing of its own; a creased avatar folds in every
-// frame, by segment; bad input is refused.
+// frame, by segment (in the worst frame and over the clip); bad input is refused.
 
 #include <gtest/gtest.h>
 
@@ -32,6 +32,7 @@ TEST(MotionFolds, TheGenericBodyAsAnAvatarFoldsNothingOfItsOwn) {
   EXPECT_EQ(folds->totalFolded, 0u);
   EXPECT_EQ(folds->framesWithFolds, 0u);
   EXPECT_TRUE(folds->worstTriangles.empty());
+  EXPECT_TRUE(folds->totalBySegment.empty());
   auto every3 = motionFolds(g, fitted, *walk, 3);
   ASSERT_TRUE(every3);
   EXPECT_EQ(every3->framesChecked, (walk->frameCount + 2) / 3);
@@ -58,6 +59,13 @@ TEST(MotionFolds, AnAvatarWithATurnedTriangleFoldsInEveryFrameWhereItIs) {
   EXPECT_NE(std::find(folds->worstTriangles.begin(), folds->worstTriangles.end(), tri),
             folds->worstTriangles.end());
   EXPECT_EQ(folds->worstBySegment.count("l_calf"), 1u) << "named by the segment it belongs to";
+  // Over the clip: every folded triangle-frame counted once, under its segment.
+  std::size_t sum = 0;
+  for (const auto& [segment, n] : folds->totalBySegment)
+    sum += n;
+  EXPECT_EQ(sum, folds->totalFolded);
+  ASSERT_EQ(folds->totalBySegment.count("l_calf"), 1u);
+  EXPECT_GE(folds->totalBySegment.at("l_calf"), 10u) << "the turned calf triangle folds in all 10 frames";
 }
 
 TEST(MotionFolds, BadInputIsRefusedWithTheReason) {
