@@ -58,6 +58,16 @@ Result<std::vector<photo::PhotoView>> photoViews(const StageContext& context) {
   return views;
 }
 
+// The cameras of the capture that gave no photo (failed, or no shot stored), by id.
+Result<std::vector<std::string>> camerasWithoutPhoto(const StageContext& context) {
+  STATION_ASSIGN_OR_RETURN(const std::vector<acquisition::RawDevice> devices,
+                           acquisition::loadRawCapture(context.layout.raw()));
+  std::vector<std::string> ids;
+  for (const acquisition::RawDevice& d : devices)
+    if (d.info.kind == DeviceKind::kPhoto && (d.failed || d.lastShot() == nullptr)) ids.push_back(d.info.id);
+  return ids;
+}
+
 // Stand-in photos rendered of the scan, for a session with a scan and no working camera.
 Result<std::vector<photo::PhotoView>> scanViews(const StageContext& context, const acquisition::Scan& scan) {
   STATION_ASSIGN_OR_RETURN(std::vector<acquisition::ScanView> rendered,
@@ -257,11 +267,20 @@ Result<json> runFitStage(const StageContext& context) {
   if (fromScanViews) {
     STATION_ASSIGN_OR_RETURN(scan, acquisition::readScan(context.layout.scan()));
     STATION_ASSIGN_OR_RETURN(views, scanViews(context, *scan));
-    context.warn(
-        "fit",
-        "no camera gave a photo: the photo shape comes from views rendered of the scan (photos/scan_*.png), "
-        "so the avatar's texture is the scan's colour; add body cameras (capture.devices) for the "
-        "visitor's photos");
+    STATION_ASSIGN_OR_RETURN(const std::vector<std::string> silent, camerasWithoutPhoto(context));
+    std::string which, action = "add body cameras (capture.devices) for the visitor's photos";
+    for (const std::string& id : silent)
+      which += (which.empty() ? " (" : ", ") + id;
+    if (!silent.empty()) {
+      which += ": the capture stage's warnings say why)";
+      action = "reconnect the cameras and scan the visitor again for their photos and face";
+    }
+    context.warn("fit", "no camera gave a photo" + which +
+                            ": the photo shape comes from views rendered of the scan (photos/scan_*.png), so "
+                            "the avatar's texture is the scan's colour and its shape is guessed where the "
+                            "scan has holes (often "
+                            "the top of the head); " +
+                            action);
   }
   // The wrist turn serves photo-only sessions: where a scan follows, refinement fits the hands to it from the
   // straight generic hand better than from a turned one (whole chain: avatar -> truth mean +0.2..+1.1 mm on

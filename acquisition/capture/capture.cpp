@@ -338,14 +338,17 @@ Result<CaptureOutcome> runCapture(const Config& config, DeviceSources& sources, 
     } else {
       STATION_ASSIGN_OR_RETURN(device, readRawDevice(rawDir / id / "device.json"));
     }
+    // A failed device names its retries in its failure; only one that came through "recovered".
     if (device.failed) {
-      (range ? deadRanges : deadCameras).push_back(id + " (" + device.error + ")");
+      const std::string retried =
+          device.retries > 0 ? " after " + std::to_string(device.retries) + " retries" : "";
+      (range ? deadRanges : deadCameras).push_back(id + retried + " (" + device.error + ")");
     } else {
       (range ? outcome.workingRangeHeads : outcome.workingCameras)++;
+      if (device.retries > 0)
+        outcome.warnings.push_back(id + ": recovered from " + std::to_string(device.retries) +
+                                   " transient error(s)");
     }
-    if (device.retries > 0)
-      outcome.warnings.push_back(id + ": recovered from " + std::to_string(device.retries) +
-                                 " transient error(s)");
     outcome.devices.push_back(std::move(device));
     return {};
   };

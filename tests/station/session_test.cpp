@@ -342,6 +342,39 @@ TEST(StationSession, AScanWithoutPhotosIsFittedFromViewsOfTheScan) {
   fs::remove_all(sessions);
 }
 
+// A booth whose cameras all fail (tests/data/station/cameras-fail.yaml: dead from the first frame) still
+// makes the avatar from its range heads' scan: photo-cloned from views of the fused scan, refined onto it.
+// The warnings say which cameras failed and what to do, and no failed camera is said to have recovered.
+TEST(StationSession, ABoothWhoseCamerasAllFailStillMakesTheAvatar) {
+  const fs::path sessions = freshDir("cameras_fail");
+  const SessionReport session = runSmallSession(
+      sessions, {}, std::string(STATION_SOURCE_DIR) + "/tests/data/station/cameras-fail.yaml");
+  ASSERT_TRUE(session.error.empty()) << session.error;
+  EXPECT_EQ(session.report["capture"]["working_cameras"].get<int>(), 0) << session.report["capture"].dump();
+  EXPECT_EQ(session.report["fit"]["photo"]["source"], "scan") << session.report["fit"]["photo"].dump();
+  std::string warnings;
+  for (const json& w : session.report["warnings"])
+    warnings += w.get<std::string>() + "\n";
+  for (const char* camera : {"body_front", "body_left", "body_right", "body_back", "face_front", "face_side"})
+    EXPECT_NE(warnings.find(std::string("camera failed: ") + camera), std::string::npos) << warnings;
+  EXPECT_EQ(warnings.find("body_front: recovered"), std::string::npos) << warnings;
+  const std::size_t at = warnings.find("no camera gave a photo (");
+  ASSERT_NE(at, std::string::npos) << warnings;
+  const std::string line = warnings.substr(at, warnings.find('\n', at) - at);
+  EXPECT_NE(line.find("body_front"), std::string::npos) << line;
+  EXPECT_NE(line.find("face_side"), std::string::npos) << line;
+  EXPECT_NE(line.find("reconnect the cameras"), std::string::npos) << line;
+  // The avatar is the visitor's shape all the same: on the scan, close to the truth.
+  const json& truth = session.report["fit"]["truth"];
+  EXPECT_GT(session.report["fit"]["refine"]["shares"]["scan"].get<double>(), 0.55)
+      << session.report["fit"]["refine"].dump();
+  EXPECT_LT(truth["avatar_to_truth_observed"]["p95_mm"].get<double>(), 6.0) << truth.dump();
+  EXPECT_EQ(session.report["fit"]["post"]["rest_folds"]["after"].get<int>(), 0);
+  const std::string id = session.report["session"]["id"].get<std::string>();
+  EXPECT_TRUE(fs::exists(sessions / id / "body" / "avatar.x3d"));
+  fs::remove_all(sessions);
+}
+
 // The same without a simulated booth behind it (config/scan-only.yaml: no device, no sim section), as a
 // lab with a scanner's file runs it: nothing captured, the views rendered, an avatar exported. Before
 // session 14 the capture stage refused a session with no device.

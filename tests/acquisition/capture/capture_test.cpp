@@ -155,6 +155,14 @@ TEST(Capture, DeadHeadIsToleratedOrFatalAsThePlanSays) {
     EXPECT_TRUE(d->failed);
     EXPECT_EQ(d->frames.size(), 1u) << "the frame read before the disconnect is kept";
     EXPECT_TRUE(fs::exists(f.raw / "t0_low" / "frame_0000.png"));
+    // The warnings say it failed (with its retries), never that it recovered.
+    bool failed = false, recovered = false;
+    for (const std::string& w : outcome->warnings) {
+      failed |= w.find("range head failed: t0_low after ") != std::string::npos;
+      recovered |= w.find("t0_low: recovered") != std::string::npos;
+    }
+    EXPECT_TRUE(failed);
+    EXPECT_FALSE(recovered);
   }
   Fixture f(yaml(", sim: {disconnect_after: 1}",
                  "  frames_per_head: 2\n  retries: 1\n  retry_backoff_ms: 1\n  min_range_heads: 2\n"),
