@@ -22,7 +22,7 @@ Mesh skinMesh(const body::GenericBody& generic, const std::vector<Vec3>& positio
   Mesh m;
   m.positions = positions;
   m.triangles = generic.skin.triangles;
-  m.normals = computeVertexNormals(m);
+  m.normals = rayNormals(m);
   return m;
 }
 
@@ -181,6 +181,29 @@ Result<std::vector<float>> scanDistances(const body::GenericBody& generic, const
   std::vector<float> out(pos.size(), std::numeric_limits<float>::quiet_NaN());
   for (std::size_t v = 0; v < pos.size(); ++v)
     if (hits[v].hit() && m.normals[v].squaredNorm() > 0) out[v] = hits[v].t;
+  return out;
+}
+
+std::vector<Vec3f> rayNormals(const Mesh& mesh) {
+  constexpr int kIterations = 3;             // rounds of averaging over the triangles around a vertex
+  constexpr float kCrumpleCos = 0.9659258f;  // cos 15 degrees
+  const std::vector<Vec3f> raw = computeVertexNormals(mesh);
+  std::vector<Vec3f> smooth = raw;
+  for (int it = 0; it < kIterations; ++it) {
+    std::vector<Vec3f> sum(smooth.size(), Vec3f::Zero());
+    for (const Tri& t : mesh.triangles) {
+      const Vec3f corners = smooth[t[0]] + smooth[t[1]] + smooth[t[2]];
+      for (int k = 0; k < 3; ++k)
+        sum[t[k]] += corners;
+    }
+    for (std::size_t v = 0; v < sum.size(); ++v) {
+      const float len = sum[v].norm();
+      if (len > 0 && raw[v].squaredNorm() > 0) smooth[v] = sum[v] / len;
+    }
+  }
+  std::vector<Vec3f> out = raw;
+  for (std::size_t v = 0; v < out.size(); ++v)
+    if (raw[v].dot(smooth[v]) < kCrumpleCos) out[v] = smooth[v];
   return out;
 }
 

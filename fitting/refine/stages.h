@@ -27,6 +27,13 @@ struct AlignResult {
 Result<AlignResult> alignToScan(const body::GenericBody& generic, const ScanIndex& scan,
                                 const RefineOptions& options, avatar::FittedBody& fitted);
 
+// The directions refinement casts its rays along: the vertex normals, except where the skin is crumpled (a
+// normal more than 15 degrees off the normals around it, averaged over three rings of triangles), which takes
+// that average. Crumpled skin's own normals point every way (MakeHuman female_heavy's skin under the chin:
+// 40-70 degrees apart between neighbours), its rays missed the scan or failed the normal gate, so the
+// crumple stayed 1-2 cm off it; on smooth skin nothing changes.
+std::vector<Vec3f> rayNormals(const Mesh& mesh);
+
 // Applies p -> scale * p (about the world origin) to a fitted body's capture skin: scales rest positions,
 // rest joint centres and the root translation.
 void scaleFitted(avatar::FittedBody& fitted, double scale);

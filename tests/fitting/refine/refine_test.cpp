@@ -128,6 +128,48 @@ TEST(Refine, ProjectionLandsOnAnInflatedScan) {
   EXPECT_LT(report->scanDistanceMean, 0.001);
 }
 
+// Rays leave crumpled skin along the normals around it, smooth skin along its own normals.
+TEST(Refine, RaysLeaveCrumpledSkinAlongTheSurroundingNormals) {
+  // A 21 x 21 grid in the x-z plane (normal +y, 1 cm apart), crumpled: heights -4..+4 mm in a fixed
+  // irregular pattern.
+  constexpr int kSide = 21;
+  constexpr double kStep = 0.01;
+  Mesh crumple;
+  for (int i = 0; i < kSide; ++i)
+    for (int j = 0; j < kSide; ++j)
+      crumple.positions.emplace_back(i * kStep, 0.002 * ((i * 7 + j * 13) % 5 - 2), -j * kStep);
+  for (int i = 0; i + 1 < kSide; ++i)
+    for (int j = 0; j + 1 < kSide; ++j) {
+      const auto a = static_cast<std::uint32_t>(i * kSide + j), b = a + kSide;
+      crumple.triangles.push_back({a, b, b + 1});
+      crumple.triangles.push_back({a, b + 1, a + 1});
+    }
+  const std::vector<Vec3f> raw = computeVertexNormals(crumple);
+  const std::vector<Vec3f> rays = rayNormals(crumple);
+  ASSERT_EQ(rays.size(), raw.size());
+  const Vec3f up = Vec3f::UnitY();
+  std::size_t leaning = 0, straightened = 0;
+  for (int i = 4; i < kSide - 4; ++i)
+    for (int j = 4; j < kSide - 4; ++j) {
+      const std::size_t v = static_cast<std::size_t>(i * kSide + j);
+      if (raw[v].dot(up) > std::cos(0.35f)) continue;  // leans by less than 20 degrees
+      ++leaning;
+      straightened += rays[v].dot(up) > std::cos(0.14f) ? 1 : 0;  // within 8 degrees
+    }
+  EXPECT_GT(leaning, 25u) << "the crumple's own normals lean every way";
+  EXPECT_EQ(straightened, leaning) << "its rays leave it nearly straight up";
+  // On the smooth generic skin the rays are the vertex normals, bit for bit, but for a few creases.
+  Mesh skin;
+  skin.positions = generic().skin.positions;
+  skin.triangles = generic().skin.triangles;
+  const std::vector<Vec3f> own = computeVertexNormals(skin);
+  const std::vector<Vec3f> along = rayNormals(skin);
+  std::size_t same = 0;
+  for (std::size_t v = 0; v < own.size(); ++v)
+    same += own[v] == along[v] ? 1 : 0;
+  EXPECT_GT(same, own.size() * 95 / 100) << same << " of " << own.size();
+}
+
 TEST(Refine, HoleKeepsPhotoShapeAndBlendsSmoothly) {
   const Mesh full = genericScan(0.006);
   // A 7 cm hole on the front of the chest.
