@@ -294,6 +294,7 @@ Result<json> runFitStage(const StageContext& context) {
     photoOptions.fitFootTops = false;
     photoOptions.fitShoulderTops = false;
   }
+  photoOptions.viewsOfScan = fromScanViews;
   STATION_ASSIGN_OR_RETURN(const std::optional<photo::Features> edited, operatorFeatures(context));
   context.progress.event(
       {"progress", "fit", "", 0, 4, "photo-cloning from " + std::to_string(views.size()) + " photos"});

@@ -250,9 +250,14 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
        {std::pair{"left", posture.lShoulderAbductionDeg}, std::pair{"right", posture.rShoulderAbductionDeg}})
     if (deg < kArmsCloseDeg)
       result.warnings.push_back(
-          "front photo: the " + std::string(side) + " arm hangs " + std::to_string(std::lround(deg)) +
-          " degrees from the body: its posture and shape are guessed; ask the visitor to hold the arms 20-45 "
-          "degrees away from the body and capture again");
+          std::string(options.viewsOfScan ? "front view of the scan" : "front photo") + ": the " + side +
+          " arm hangs " + std::to_string(std::lround(deg)) +
+          " degrees from the body: its posture and shape are guessed; " +
+          (options.viewsOfScan
+               ? "a scan of a person holding the arms 20-45 degrees away from the body fits "
+                 "better"
+               : "ask the visitor to hold the arms 20-45 degrees away from the body and capture "
+                 "again"));
   const std::vector<PlaneFeature>& gF = estimate.genericFront;
   const std::vector<PlaneFeature>& gS = estimate.genericSide;
   // 4. Rough fit (per-part scaling from the matched features), then the fine contour fit.

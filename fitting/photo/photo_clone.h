@@ -53,6 +53,9 @@ struct PhotoOptions {
   // (shoulder_fit.h); false: the generic body's shoulder slope stays.
   bool fitShoulderTops = true;
   double maxHandTurnDeg = 60.0;  // largest wrist turn the hand fit may choose
+  // The views were rendered of a scan file, not photographed (no config key: the fit stage sets it): the
+  // warnings then speak of the scan, not of a visitor to pose again.
+  bool viewsOfScan = false;
 };
 
 // Every photo-cloning key ("fitting.photo.*") with defaults, ranges and one-line docs.

@@ -116,7 +116,7 @@ std::size_t armWarnings(const std::vector<std::string>& warnings) {
 
 // Photo-cloning (no texture, no face fit) of the posture booth's visitor with both arms abducted by `deg`,
 // from its front and left photos.
-Result<PhotoCloneResult> cloneWithArmsOut(double deg) {
+Result<PhotoCloneResult> cloneWithArmsOut(double deg, bool viewsOfScan = false) {
   STATION_ASSIGN_OR_RETURN(const std::shared_ptr<sim::SimBooth> booth, postureBooth({deg, 0, 0}));
   const std::vector<PhotoView> views = frontAndLeft(*booth);
   if (views.size() != 2)
@@ -125,6 +125,7 @@ Result<PhotoCloneResult> cloneWithArmsOut(double deg) {
   PhotoOptions options;
   options.texture = false;
   options.fitFace = false;
+  options.viewsOfScan = viewsOfScan;
   return photoClone(body::buildGenericBody(), views, options);
 }
 
@@ -135,9 +136,23 @@ TEST(PhotoPostureWarnings, ArmsAgainstTheBodyAreReportedPerArm) {
   ASSERT_TRUE(r) << r.error().message();
   EXPECT_EQ(armWarnings(r->warnings), 2u) << "posture l " << r->features.posture.lShoulderAbductionDeg
                                           << " r " << r->features.posture.rShoulderAbductionDeg;
+  for (const std::string& w : r->warnings) {
+    if (w.find("arm hangs") != std::string::npos) {
+      EXPECT_NE(w.find("ask the visitor"), std::string::npos) << w;
+    }
+  }
   auto a = cloneWithArmsOut(30);
   ASSERT_TRUE(a) << a.error().message();
   EXPECT_EQ(armWarnings(a->warnings), 0u);
+  // Views rendered of a scan file: the advice is about the scan, there is no visitor to ask.
+  auto s = cloneWithArmsOut(4, true);
+  ASSERT_TRUE(s) << s.error().message();
+  EXPECT_EQ(armWarnings(s->warnings), 2u);
+  for (const std::string& w : s->warnings) {
+    if (w.find("arm hangs") == std::string::npos) continue;
+    EXPECT_NE(w.find("front view of the scan"), std::string::npos) << w;
+    EXPECT_EQ(w.find("visitor"), std::string::npos) << w;
+  }
 }
 
 }  // namespace
