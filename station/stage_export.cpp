@@ -137,12 +137,6 @@ Status writePreviews(const StageContext& context, const body::GenericBody& gener
 // frame.
 json motionFoldsJson(const avatar::MotionFolds& folds, const animation::Motion& motion,
                      std::size_t tolerance) {
-  json bySegment = json::object();
-  for (const auto& [segment, n] : folds.worstBySegment)
-    bySegment[segment] = n;
-  json totalBySegment = json::object();
-  for (const auto& [segment, n] : folds.totalBySegment)
-    totalBySegment[segment] = n;
   json j = {{"motion", motion.name},
             {"frames_checked", folds.framesChecked},
             {"frames_with_folds", folds.framesWithFolds},
@@ -150,8 +144,8 @@ json motionFoldsJson(const avatar::MotionFolds& folds, const animation::Motion& 
             {"worst_folded", folds.worstFolded},
             {"worst_frame", folds.worstFrame},
             {"worst_frame_seconds", static_cast<double>(folds.worstFrame) / motion.fps},
-            {"worst_frame_by_segment", bySegment},
-            {"total_by_segment", totalBySegment},
+            {"worst_frame_by_segment", folds.worstBySegment},  // std::map: a JSON object, {} when empty
+            {"total_by_segment", folds.totalBySegment},
             {"worst_frame_triangles", folds.worstTriangles}};
   if (folds.worstFolded > tolerance) {
     std::string segments;

@@ -31,16 +31,23 @@ using nlohmann::json;
 
 namespace {
 
-// The photo and the empty-booth plate of every working camera.
-Result<std::vector<photo::PhotoView>> photoViews(const StageContext& context) {
+// The photo and the empty-booth plate of every working camera, and the cameras that gave no photo.
+struct CameraPhotos {
+  std::vector<photo::PhotoView> views;
+  std::vector<std::string> silent;  // ids of the cameras that failed or stored no shot
+};
+Result<CameraPhotos> photoViews(const StageContext& context) {
   STATION_ASSIGN_OR_RETURN(const std::vector<acquisition::RawDevice> devices,
                            acquisition::loadRawCapture(context.layout.raw()));
-  std::vector<photo::PhotoView> views;
+  CameraPhotos out;
   for (const acquisition::RawDevice& d : devices) {
-    if (d.info.kind != DeviceKind::kPhoto || d.failed) continue;
+    if (d.info.kind != DeviceKind::kPhoto) continue;
     const acquisition::RawFrameEntry* plate = d.firstPlate();
     const acquisition::RawFrameEntry* shot = d.lastShot();
-    if (!shot) continue;
+    if (d.failed || !shot) {
+      out.silent.push_back(d.info.id);
+      continue;
+    }
     if (!plate) {
       return Error(ErrorCode::kInvalidArgument,
                    "camera " + d.info.id +
@@ -53,19 +60,9 @@ Result<std::vector<photo::PhotoView>> photoViews(const StageContext& context) {
     STATION_ASSIGN_OR_RETURN(v.plate, acquisition::readRawPhoto(d, *plate));
     v.camera = d.calibration.camera;
     STATION_TRY(writePng(context.layout.photos() / (d.info.id + ".png"), v.image));
-    views.push_back(std::move(v));
+    out.views.push_back(std::move(v));
   }
-  return views;
-}
-
-// The cameras of the capture that gave no photo (failed, or no shot stored), by id.
-Result<std::vector<std::string>> camerasWithoutPhoto(const StageContext& context) {
-  STATION_ASSIGN_OR_RETURN(const std::vector<acquisition::RawDevice> devices,
-                           acquisition::loadRawCapture(context.layout.raw()));
-  std::vector<std::string> ids;
-  for (const acquisition::RawDevice& d : devices)
-    if (d.info.kind == DeviceKind::kPhoto && (d.failed || d.lastShot() == nullptr)) ids.push_back(d.info.id);
-  return ids;
+  return out;
 }
 
 // Stand-in photos rendered of the scan, for a session with a scan and no working camera.
@@ -250,7 +247,8 @@ Result<json> runFitStage(const StageContext& context) {
   json summary;
 
   // 1. Photo-cloning: from the photos, or from views of the scan when no camera gave one.
-  STATION_ASSIGN_OR_RETURN(std::vector<photo::PhotoView> views, photoViews(context));
+  STATION_ASSIGN_OR_RETURN(CameraPhotos cameras, photoViews(context));
+  std::vector<photo::PhotoView> views = std::move(cameras.views);
   STATION_ASSIGN_OR_RETURN(photo::PhotoOptions photoOptions, photo::photoOptionsFromConfig(config));
   STATION_ASSIGN_OR_RETURN(const refine::RefineOptions refineOptions,
                            refine::refineOptionsFromConfig(config));
@@ -267,19 +265,17 @@ Result<json> runFitStage(const StageContext& context) {
   if (fromScanViews) {
     STATION_ASSIGN_OR_RETURN(scan, acquisition::readScan(context.layout.scan()));
     STATION_ASSIGN_OR_RETURN(views, scanViews(context, *scan));
-    STATION_ASSIGN_OR_RETURN(const std::vector<std::string> silent, camerasWithoutPhoto(context));
     std::string which, action = "add body cameras (capture.devices) for the visitor's photos";
-    for (const std::string& id : silent)
+    for (const std::string& id : cameras.silent)
       which += (which.empty() ? " (" : ", ") + id;
-    if (!silent.empty()) {
+    if (!cameras.silent.empty()) {
       which += ": the capture stage's warnings say why)";
       action = "reconnect the cameras and scan the visitor again for their photos and face";
     }
     context.warn("fit", "no camera gave a photo" + which +
                             ": the photo shape comes from views rendered of the scan (photos/scan_*.png), so "
                             "the avatar's texture is the scan's colour and its shape is guessed where the "
-                            "scan has holes (often "
-                            "the top of the head); " +
+                            "scan has holes (often the top of the head); " +
                             action);
   }
   // The wrist turn serves photo-only sessions: where a scan follows, refinement fits the hands to it from the
