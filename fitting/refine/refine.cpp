@@ -74,6 +74,9 @@ ConfigSchema refineConfigSchema() {
   s.addBool(p + "keep_unscanned_crown", d.keepUnscannedCrown,
             "skull skin no scan reaches (hair) keeps the photo clone's place instead of following the neck's "
             "posture");
+  s.addBool(p + "bust_row", d.bustRow,
+            "the torso ring nearest the scan's bust level moves onto it before projection (sliding along the "
+            "skin), so the bust is not cut between two rings");
   s.addDouble(p + "max_distance", d.maxDistance, 0.001, 0.5, "m",
               "scan hits farther along the normal are refused");
   s.addDouble(p + "max_normal_angle_deg", d.maxNormalAngleDeg, 0.0, 180.0, "deg",
@@ -130,6 +133,7 @@ Result<RefineOptions> refineOptionsFromConfig(const Config& c) {
   o.headMaxScale = c.getDouble(p + "head_max_scale");
   o.headStayWeight = c.getDouble(p + "head_stay_weight");
   o.keepUnscannedCrown = c.getBool(p + "keep_unscanned_crown");
+  o.bustRow = c.getBool(p + "bust_row");
   o.maxDistance = c.getDouble(p + "max_distance");
   o.maxNormalAngleDeg = c.getDouble(p + "max_normal_angle_deg");
   o.minConfidence = c.getDouble(p + "min_confidence");
@@ -270,6 +274,12 @@ Result<RefineReport> refineToScan(const body::GenericBody& generic, const ScanIn
     report.iterations += head.iterations;
   }
   report.headMs = msSince(t0);
+  if (options.bustRow) {
+    STATION_ASSIGN_OR_RETURN(const BustRowResult bust, placeBustRow(generic, index, options, fitted));
+    report.bustLevel = bust.level;
+    report.bustRow = bust.row;
+    report.bustRowMoved = bust.moved;
+  }
   t0 = std::chrono::steady_clock::now();
   STATION_ASSIGN_OR_RETURN(const ProjectionResult proj,
                            projectToScan(generic, index, options, fitted,
@@ -327,6 +337,10 @@ std::string refineReportJson(const RefineReport& r) {
   for (const RefineReport::Length& l : r.lengths)
     lengths.push_back({{"joint", l.joint}, {"scale", l.scale}, {"scan_points", l.scanPoints}});
   j["lengths"] = lengths;
+  j["bust_row"] = {
+      {"level_m", std::isfinite(r.bustLevel) ? nlohmann::json(r.bustLevel) : nlohmann::json(nullptr)},
+      {"row", r.bustRow},
+      {"moved_m", r.bustRowMoved}};
   j["head"] = {{"translation_m", {r.headTranslation.x(), r.headTranslation.y(), r.headTranslation.z()}},
                {"scale", {r.headScale.x(), r.headScale.y(), r.headScale.z()}},
                {"rotation_deg", r.headRotationDeg}};

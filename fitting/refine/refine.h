@@ -7,6 +7,7 @@
 // the photo-cloned shape and receive a displacement diffused smoothly from their accepted neighbours.
 // Feature-superior regions (face features, hands, feet) keep the photo shape unless the scan is reliable.
 
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -61,6 +62,10 @@ struct RefineOptions {
   // photo silhouettes saw the crown. Whole chain: stature error -8..+1 -> -1..+1 mm, head p95 5-11 -> 5-9 mm.
   // Turn it off when the start is not a photo clone (e.g. the generic body scaled to a stature).
   bool keepUnscannedCrown = true;
+  // The torso ring nearest the scan's bust level moves onto it before projection (placeBustRow, stages.h):
+  // a bust between two rings was cut flat by the triangles between them (chest girth 4-15 mm short on the
+  // female bodies).
+  bool bustRow = true;
   // Projection gates.
   double maxDistance = 0.04;        // a scan hit farther along the normal than this is refused (m)
   double maxNormalAngleDeg = 60.0;  // refused when the scan normal differs more from the vertex normal
@@ -132,7 +137,10 @@ struct RefineReport {
   Vec3 headTranslation = Vec3::Zero();  // head fit: translation of the head centre (m)
   Vec3 headScale = Vec3::Ones();        // head fit: scale along the skull's x, y, z axes
   double headRotationDeg = 0;           // head fit: turn of the skull joint (degrees)
-  int iterations = 0;                   // ICP + posture + projection rounds run
+  double bustLevel = std::numeric_limits<double>::quiet_NaN();  // the scan's bust level (m), NaN: none
+  int bustRow = -1;         // the torso ring moved onto it (0 = l1's lowest), -1: none
+  double bustRowMoved = 0;  // how far that ring moved (m, + up)
+  int iterations = 0;       // ICP + posture + projection rounds run
   double indexMs = 0, alignMs = 0, postureMs = 0, lengthsMs = 0, headMs = 0, projectMs = 0,
          totalMs = 0;  // (ms; posture includes the hand passes after the length fit, lengths is that fit)
   std::vector<std::string> warnings;  // things the operator should know (low coverage, ...)

@@ -3,6 +3,7 @@
 // correction and projection. Each works on the fitted body's capture pose and updates it in place.
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,29 @@ Result<AlignResult> alignToScan(const body::GenericBody& generic, const ScanInde
 // 40-70 degrees apart between neighbours), its rays missed the scan or failed the normal gate, so the
 // crumple stayed 1-2 cm off it; on smooth skin nothing changes.
 std::vector<Vec3f> rayNormals(const Mesh& mesh);
+
+// The bust level of a scan (m, world height), the bust points' (ISO 8559-1's bust girth passes over them):
+// between 10 % and 45 % of the way from the shoulder joints down to the hip joints (fitting/measure's chest
+// range), the 5 mm level where the torso's front (the largest z of the scan points within 0.75 of half the
+// shoulders' distance of the body's middle, confidence at least minConfidence) stands most forward, refined
+// by a parabola through it and the levels beside it. NaN when no scan point is there.
+double scanBustLevel(const ScanIndex& scan, const Vec3& leftShoulder, const Vec3& rightShoulder,
+                     const Vec3& midHip, double minConfidence);
+
+// What placeBustRow did.
+struct BustRowResult {
+  double level = std::numeric_limits<double>::quiet_NaN();  // the scan's bust level (m), NaN: not found
+  int row = -1;      // the torso row moved (0 = l1's lowest ring), -1: none moved
+  double moved = 0;  // how far it moved (m, + up)
+};
+// Moves the torso ring (48-point rows from the waist to the chest) nearest the scan's bust level onto it:
+// the skin's rows lie 2-2.5 cm apart, and a bust between two rows was cut by the triangles between them
+// (MakeHuman female_heavy: the avatar 6-7 mm inside the bust points, its chest girth 15 mm short against
+// 2-5 mm at the rows' own levels). Each vertex of that row slides along its column's edge towards the row
+// above or below (at most 45 % of the way), so the skin keeps its surface and only its sampling changes;
+// the rest shape follows. Run before projection, which then lands the row on the bust.
+Result<BustRowResult> placeBustRow(const body::GenericBody& generic, const ScanIndex& scan,
+                                   const RefineOptions& options, avatar::FittedBody& fitted);
 
 // Applies p -> scale * p (about the world origin) to a fitted body's capture skin: scales rest positions,
 // rest joint centres and the root translation.
