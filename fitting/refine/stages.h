@@ -52,9 +52,9 @@ struct BustRowResult {
 // Moves the torso ring (48-point rows from the waist to the chest) nearest the scan's bust level onto it:
 // the skin's rows lie 2-2.5 cm apart, and a bust between two rows was cut by the triangles between them
 // (MakeHuman female_heavy: the avatar 6-7 mm inside the bust points, its chest girth 15 mm short against
-// 2-5 mm at the rows' own levels). Each vertex of that row slides along its column's edge towards the row
-// above or below (at most 45 % of the way), so the skin keeps its surface and only its sampling changes;
-// the rest shape follows. Run before projection, which then lands the row on the bust.
+// 2-5 mm at the rows' own levels). The ring slides along its columns' edges (body::slideRingToHeight, at
+// most 45 % of the way to the next ring), so the skin keeps its surface and only its sampling changes; the
+// rest shape follows. Run before projection, which then lands the ring on the bust.
 Result<BustRowResult> placeBustRow(const body::GenericBody& generic, const ScanIndex& scan,
                                    const RefineOptions& options, avatar::FittedBody& fitted);
 
