@@ -308,7 +308,6 @@ Result<json> runFitStage(const StageContext& context) {
   for (const std::string& w : clone.warnings)
     context.warn("fit", w);
   STATION_TRY(writeFileAtomic(context.layout.features(), photo::featuresToJson(clone.features)));
-  if (!clone.texture.empty()) STATION_TRY(writePng(context.layout.texture(), clone.texture));
   {
     STATION_ASSIGN_OR_RETURN(const Mesh photoMesh, avatar::captureMesh(generic, clone.body));
     STATION_TRY(writeFileAtomic(context.layout.avatarPhoto(), encodePly(photoMesh)));
@@ -363,6 +362,13 @@ Result<json> runFitStage(const StageContext& context) {
   STATION_TRY(avatar::writeFitted(context.layout.fit(), fitted));
   STATION_ASSIGN_OR_RETURN(const Mesh captured, avatar::captureMesh(generic, fitted));
   STATION_TRY(writeFileAtomic(context.layout.avatarCapture(), encodePly(captured)));
+  // The texture from the photos onto the finished skin: refinement and post-processing moved it, along the
+  // surface too (the elbow rings slide onto the scan's bend), so the photo clone's atlas would sit beside it.
+  if (!clone.texture.empty()) {
+    STATION_ASSIGN_OR_RETURN(const ImageRgb8 texture,
+                             photo::retexture(generic, views, clone.silhouettes, photoOptions, captured));
+    STATION_TRY(writePng(context.layout.texture(), texture));
+  }
 
   // Provenance shares.
   std::array<std::size_t, 5> counts{};

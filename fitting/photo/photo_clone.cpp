@@ -129,6 +129,17 @@ std::string canonicalViewName(const std::string& name) {
   return it == names.end() ? std::string() : it->second;
 }
 
+Result<ImageRgb8> retexture(const body::GenericBody& generic, std::span<const PhotoView> views,
+                            std::span<const ViewSilhouette> silhouettes, const PhotoOptions& options,
+                            Mesh capture) {
+  capture.normals = computeVertexNormals(capture);
+  std::vector<TextureView> tv;
+  for (const ViewSilhouette& s : silhouettes)
+    for (const PhotoView& v : views)
+      if (canonicalViewName(v.name) == s.view) tv.push_back({&v.camera, &v.image, &s.mask});
+  return bakeTexture(generic, capture, tv, options.textureSize, options.minViewCosine);
+}
+
 Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<const PhotoView> views,
                                     const PhotoOptions& options, const Features* operatorFeatures) {
   const auto t0 = Clock::now();
@@ -425,20 +436,15 @@ Result<PhotoCloneResult> photoClone(const body::GenericBody& generic, std::span<
   for (std::size_t j = 0; j < joints.size(); ++j)
     result.features.skeleton.push_back({std::string(hanim::joints()[j].name), joints[j]});
   result.features.posture = posture;
+  for (auto& [name, s] : sil)
+    result.silhouettes.push_back(std::move(s));
   // 6. Texture.
   const auto t4 = Clock::now();
   if (options.texture) {
-    Mesh mesh = skinMesh(generic, capture);
-    mesh.normals = computeVertexNormals(mesh);
-    std::vector<TextureView> tv;
-    for (const auto& [name, s] : sil)
-      tv.push_back({&byName[name]->camera, &byName[name]->image, &s.mask});
-    STATION_ASSIGN_OR_RETURN(result.texture,
-                             bakeTexture(generic, mesh, tv, options.textureSize, options.minViewCosine));
+    STATION_ASSIGN_OR_RETURN(
+        result.texture, retexture(generic, views, result.silhouettes, options, skinMesh(generic, capture)));
   }
   result.timings.texture = msSince(t4);
-  for (auto& [name, s] : sil)
-    result.silhouettes.push_back(std::move(s));
   result.body = std::move(fitted);
   result.timings.total = msSince(t0);
   return result;

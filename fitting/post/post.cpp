@@ -107,6 +107,7 @@ Result<PostReport> postProcess(const body::GenericBody& generic, const refine::S
   }
   STATION_ASSIGN_OR_RETURN(std::vector<Vec3> rest, avatar::restFromCapture(generic, fitted, capture));
   fitted.restPositions = std::move(rest);
+  if (options.elbowRings) STATION_TRY(detail::elbowRingsOntoBend(generic, fitted, report));
   if (options.correctJoints) {
     for (const char* name : {"l_elbow", "r_elbow", "l_knee", "r_knee"}) {
       const int joint = *hanim::jointIndex(name);
@@ -165,6 +166,10 @@ std::string postReportJson(const PostReport& r) {
                    {"triangles_after", r.crowdedAfter},
                    {"vertices_relaxed", r.crowdedVerticesRelaxed}};
   j["shoulder"] = {{"vertices_moved", r.shoulderVerticesMoved}, {"max_move_m", r.shoulderMaxMove}};
+  nlohmann::json elbows = nlohmann::json::array();
+  for (const auto& [joint, moved] : r.elbowMoves)
+    elbows.push_back({{"joint", joint}, {"moved_m", moved}});
+  j["elbow_rings"] = elbows;
   auto finiteOrNull = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
   j["crotch"] = {{"scan_height_m", finiteOrNull(r.crotchScanHeight)},
                  {"above_scan_before_m", finiteOrNull(r.crotchAboveScanBefore)},

@@ -10,6 +10,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/mesh.h"
@@ -32,14 +33,16 @@ struct PostOptions {
   double shoulderTolerance = 0.012;   // shoulder vertices farther than this from the spline move onto it (m)
   bool relaxCrowding = true;          // even out skin fitting squeezed into slivers, along the surface
   double crowdedAltitude = 0.002;     // ... triangles lower than this (m) where the generic's are twice that
-  bool correctJoints = true;          // elbows and knees to the centre of their contour
-  bool floorContact = true;           // no skin below the floor: soles that sank under it are lifted onto it
-  bool crotchContact = true;          // the avatar's crotch (saddle between the thighs) onto the scan's
-  double crotchMaxLowering = 0.02;    // ... down when it stands at most this far above it (m)
-  double crotchMaxRaising = 0.012;    // ... or up onto it from at most this far below (m)
-  double floorHeight = 0;             // the standing surface's height in the capture (world) frame (m)
-  bool untangleRest = true;           // straighten default-pose triangles turned over against the generic's
-  bool untangleMotion = true;         // straighten triangles only the avatar folds in the built-in walk
+  bool elbowRings = true;     // each elbow ring slid along the arm onto the arm's bend (fitting/measure's
+                              // elbow landmark), before the joints move to their contour's centre
+  bool correctJoints = true;  // elbows and knees to the centre of their contour
+  bool floorContact = true;   // no skin below the floor: soles that sank under it are lifted onto it
+  bool crotchContact = true;  // the avatar's crotch (saddle between the thighs) onto the scan's
+  double crotchMaxLowering = 0.02;  // ... down when it stands at most this far above it (m)
+  double crotchMaxRaising = 0.012;  // ... or up onto it from at most this far below (m)
+  double floorHeight = 0;           // the standing surface's height in the capture (world) frame (m)
+  bool untangleRest = true;         // straighten default-pose triangles turned over against the generic's
+  bool untangleMotion = true;       // straighten triangles only the avatar folds in the built-in walk
 };
 
 // What post-processing found and did.
@@ -58,6 +61,9 @@ struct PostReport {
   std::size_t crowdedBefore = 0;        // crowded triangles (relaxCrowding) before and after
   std::size_t crowdedAfter = 0;
   std::size_t crowdedVerticesRelaxed = 0;  // vertices moved along the skin to even them out
+  // Per arm (l_elbow, r_elbow): how far along the arm the elbow ring slid onto the bend (m, + towards the
+  // wrist; 0 when the bend was within 5 mm, farther than 8 cm or not found).
+  std::vector<std::pair<std::string, double>> elbowMoves;
   std::size_t shoulderVerticesMoved = 0;
   double shoulderMaxMove = 0;                                          // m
   double crotchScanHeight = std::numeric_limits<double>::quiet_NaN();  // the scan's crotch (m; NaN: none)

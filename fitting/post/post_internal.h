@@ -45,6 +45,20 @@ void crotchOntoScan(const body::GenericBody& generic, const refine::ScanIndex& s
                     const PostOptions& options, const avatar::FittedBody& fitted,
                     std::vector<Vec3>& positions, PostReport& report);
 
+// Each arm's elbow ring slides along the arm onto its bend, the elbow landmark of fitting/measure (the upper
+// arm's and forearm's axes' closest approach on the skin), when that lies 5 mm to 8 cm along the arm from the
+// ring: photo-cloning places the elbow by one scale for the whole arm, and on the MakeHuman bodies the scan's
+// bend lay 2.5-7.5 cm nearer the shoulder than the photo clone's ring (whose centre post then makes the elbow
+// joint, so the avatar bent its arm below the visitor's elbow). The rest shape follows the capture skin.
+Status elbowRingsOntoBend(const body::GenericBody& generic, avatar::FittedBody& fitted, PostReport& report);
+// Moves side's ("l" or "r") elbow ring `delta` metres along the arm (+ towards the wrist) in `positions`: the
+// rings between the armpit's second ring and the wrist's are spread again, the upper arm's evenly over the
+// new upper arm and the forearm's over the forearm, each vertex along its column of rings, so the arm's
+// surface stays and only where its rings lie changes. False (nothing moved) when the elbow would come within
+// 2 cm of those end rings or the arm has another layout.
+bool slideElbowRing(const body::GenericBody& generic, const std::string& side, double delta,
+                    std::vector<Vec3>& positions);
+
 // Hermite spline over each shoulder top (mid-shoulder -> end-shoulder, tangent towards the second contour
 // of the upper arm); vertices farther than the tolerance from it move onto it, except those projection landed
 // on the scan (provenance scan: the range surface is the visitor's, the spline only stands in for it).

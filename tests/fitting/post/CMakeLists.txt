@@ -1,3 +1,3 @@
 station_test(NAME post_test LABEL fitting
-  SOURCES post_test.cpp
+  SOURCES post_test.cpp elbows_test.cpp
   DEPS station::post)
