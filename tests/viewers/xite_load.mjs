@@ -165,7 +165,8 @@ async function main() {
   const absolute = path.resolve(file);
   const modelUrl = `/model/${encodeURIComponent(path.basename(absolute))}`;
   const server = await startServer({
-    routes: { [decodeURIComponent(modelUrl)]: absolute, "/node_modules/": path.join(kViewersDir, "node_modules") },
+    // The model's folder, so a textured export finds its atlas (ImageTexture url "avatar.png") beside it.
+    routes: { "/model/": path.dirname(absolute), "/node_modules/": path.join(kViewersDir, "node_modules") },
     pages: { "/index.html": pageHtml(size) },
   });
   const browser = await launchBrowser();
