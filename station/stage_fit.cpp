@@ -291,6 +291,10 @@ Result<json> runFitStage(const StageContext& context) {
     photoOptions.fitShoulderTops = false;
   }
   photoOptions.viewsOfScan = fromScanViews;
+  // The texture is baked once, on the finished skin (below): refinement and post-processing move the skin,
+  // along the surface too, so the photo clone's own atlas would only be thrown away.
+  const bool bakeTexture = photoOptions.texture;
+  photoOptions.texture = false;
   STATION_ASSIGN_OR_RETURN(const std::optional<photo::Features> edited, operatorFeatures(context));
   context.progress.event(
       {"progress", "fit", "", 0, 4, "photo-cloning from " + std::to_string(views.size()) + " photos"});
@@ -364,7 +368,7 @@ Result<json> runFitStage(const StageContext& context) {
   STATION_TRY(writeFileAtomic(context.layout.avatarCapture(), encodePly(captured)));
   // The texture from the photos onto the finished skin: refinement and post-processing moved it, along the
   // surface too (the elbow rings slide onto the scan's bend), so the photo clone's atlas would sit beside it.
-  if (!clone.texture.empty()) {
+  if (bakeTexture) {
     STATION_ASSIGN_OR_RETURN(const ImageRgb8 texture,
                              photo::retexture(generic, views, clone.silhouettes, photoOptions, captured));
     STATION_TRY(writePng(context.layout.texture(), texture));
