@@ -86,10 +86,11 @@ struct PhotoCloneResult {
   PhotoTimings timings;
 };
 
-// The texture atlas baked again for a body shaped since (the avatar after refinement and post-processing, in
-// the photos' world frame): each silhouette's view from `views` (matched by canonicalViewName), the same
-// options as photoClone's. Refinement moves the skin along the surface too (the elbow rings slide onto the
-// scan's bend by up to 8 cm), and a texture baked on the photo clone would then sit that far along the arm.
+// The texture atlas baked for a body shaped since (the avatar after refinement and post-processing, in the
+// photos' world frame; the fit stage bakes only this one): each silhouette's view from `views` (matched by
+// canonicalViewName), the same options as photoClone's. Refinement moves the skin along the surface too (the
+// elbow rings slide onto the scan's bend by up to 8 cm), and a texture baked on the photo clone would then
+// sit that far along the arm.
 Result<ImageRgb8> retexture(const body::GenericBody& generic, std::span<const PhotoView> views,
                             std::span<const ViewSilhouette> silhouettes, const PhotoOptions& options,
                             Mesh capture);
